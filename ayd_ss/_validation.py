@@ -1,0 +1,109 @@
+"""Input checks that raise one-line errors naming the parameter, its value and what is allowed."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+import numpy as np
+
+
+def _fmt(value: object) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    return repr(value)
+
+
+def as_float(name: str, value: object) -> float:
+    """Convert ``value`` to a finite float or raise ``ValueError`` naming ``name``."""
+    if isinstance(value, bool):
+        raise ValueError(f"{name}={value!r} is not allowed: expected a finite number")
+    try:
+        out = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}={_fmt(value)} is not allowed: expected a finite number") from None
+    if not math.isfinite(out):
+        raise ValueError(f"{name}={_fmt(out)} is not allowed: expected a finite number")
+    return out
+
+
+def positive(name: str, value: object, unit: str = "") -> float:
+    """Finite and > 0."""
+    out = as_float(name, value)
+    if out <= 0.0:
+        u = f" {unit}" if unit else ""
+        raise ValueError(f"{name}={_fmt(out)}{u} is not allowed: expected a finite value > 0")
+    return out
+
+
+def nonnegative(name: str, value: object, unit: str = "") -> float:
+    """Finite and >= 0."""
+    out = as_float(name, value)
+    if out < 0.0:
+        u = f" {unit}" if unit else ""
+        raise ValueError(f"{name}={_fmt(out)}{u} is not allowed: expected a finite value >= 0")
+    return out
+
+
+def in_range(
+    name: str, value: object, lo: float, hi: float, unit: str = "", *, closed: bool = True
+) -> float:
+    """Finite and in ``[lo, hi]`` (or ``(lo, hi)`` when ``closed`` is false)."""
+    out = as_float(name, value)
+    ok = lo <= out <= hi if closed else lo < out < hi
+    if not ok:
+        u = f" {unit}" if unit else ""
+        br = ("[", "]") if closed else ("(", ")")
+        raise ValueError(
+            f"{name}={_fmt(out)}{u} is not allowed: expected a value in "
+            f"{br[0]}{lo:g}, {hi:g}{br[1]}{u}"
+        )
+    return out
+
+
+def one_of(name: str, value: object, allowed: Iterable[str]) -> str:
+    """A string among ``allowed``."""
+    allowed = list(allowed)
+    if not isinstance(value, str) or value not in allowed:
+        raise ValueError(
+            f"{name}={value!r} is not allowed: expected one of {', '.join(map(repr, allowed))}"
+        )
+    return value
+
+
+def positive_int(name: str, value: object, *, maximum: int | None = None) -> int:
+    """An integer >= 1 (and <= ``maximum``)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{name}={value!r} is not allowed: expected an integer >= 1")
+    out = int(value)
+    if out < 1 or (maximum is not None and out > maximum):
+        allowed = f"an integer in [1, {maximum}]" if maximum is not None else "an integer >= 1"
+        raise ValueError(f"{name}={out} is not allowed: expected {allowed}")
+    return out
+
+
+class UnstableSystemError(ValueError):
+    """The assembled system has an eigenvalue with a non-negative real part.
+
+    A variance of an unstable system is infinite; this error is raised instead of
+    returning a number.
+    """
+
+
+class ConvergenceError(RuntimeError):
+    """A numerical procedure did not reach its accuracy target."""
+
+
+def check_stable(A: np.ndarray, what: str, *, eigenvalues: np.ndarray | None = None) -> None:
+    """Raise :class:`UnstableSystemError` unless every eigenvalue of ``A`` has Re < 0."""
+    lam = np.linalg.eigvals(A) if eigenvalues is None else eigenvalues
+    if lam.size == 0:
+        return
+    worst = lam[np.argmax(lam.real)]
+    # A tiny relative margin separates "marginally stable" (undamped) from stable.
+    scale = max(1.0, float(np.max(np.abs(lam))))
+    if worst.real >= -1e-12 * scale:
+        raise UnstableSystemError(
+            f"{what} is not asymptotically stable: eigenvalue {worst.real:.6g}"
+            f"{worst.imag:+.6g}j has a non-negative real part"
+        )

@@ -1,0 +1,217 @@
+"""Turn a :class:`~ayd_ss.elements.VehicleDescription` into a state-space model.
+
+Two builds of one model:
+
+* :func:`build_interconnect` wires the element subsystems together with
+  :func:`control.interconnect` by signal name. It is the readable definition: each
+  element is a kinematic block and a constitutive-law block; the forces summed on each
+  coordinate drive a rigid-body block.
+* :func:`assemble` builds the same ``A, B, C, D`` directly with numpy (about 20x
+  faster), for inner loops. A test holds the two equal.
+
+State order (both builds): ``q`` (coordinates), ``q_dot``, then each element's law
+states prefixed with the element name. Inputs: ``z_<wheelset>`` then
+``zdot_<wheelset>``. Outputs: ``a_<point>`` (vertical acceleration, m/s^2) then
+``w_<point>`` (vertical displacement, m).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control as ct
+import numpy as np
+
+from .dampers import law_statespace
+from .elements import VehicleDescription
+
+__all__ = ["StateSpaceMatrices", "assemble", "build_interconnect", "to_statespace"]
+
+
+@dataclass(frozen=True, eq=False)
+class StateSpaceMatrices:
+    """Plain matrices and signal names of an assembled model."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    inputs: list[str]
+    outputs: list[str]
+    states: list[str]
+
+
+def _rows(desc: VehicleDescription):
+    """Kinematic rows and law matrices per element, in description order."""
+    names = desc.coordinate_names
+    cidx = {n: i for i, n in enumerate(names)}
+    widx = {w: i for i, w in enumerate(desc.wheelsets)}
+    out = []
+    for e in desc.elements:
+        g = np.zeros(len(names))
+        for k, v in e.G.items():
+            g[cidx[k]] = v
+        ev = np.zeros(len(desc.wheelsets))
+        for k, v in e.E.items():
+            ev[widx[k]] = v
+        law = law_statespace(e.law, what=f"law of element {e.name!r}")
+        out.append((e, g, ev, law))
+    return out
+
+
+def _state_names(desc: VehicleDescription, rows) -> list[str]:
+    names = desc.coordinate_names
+    states = list(names) + [f"{n}_dot" for n in names]
+    for e, _, _, law in rows:
+        states += [f"{e.name}_{s}" for s in law.state_labels]
+    return states
+
+
+def _point_rows(desc: VehicleDescription) -> np.ndarray:
+    cidx = {n: i for i, n in enumerate(desc.coordinate_names)}
+    P = np.zeros((len(desc.points), len(cidx)))
+    for i, p in enumerate(desc.points):
+        for k, v in p.row.items():
+            P[i, cidx[k]] = v
+    return P
+
+
+def assemble(desc: VehicleDescription) -> StateSpaceMatrices:
+    """Assemble the vehicle's matrices with numpy (the fast path).
+
+    ``M q'' + C_b q' + K_b q = -sum_e G_e^T F_e`` with, per element,
+    ``F = C_e x_e + D_d delta + D_r delta_dot`` and
+    ``x_e' = A_e x_e + B_d delta + B_r delta_dot``, ``delta = G q - E z``.
+
+    Parameters
+    ----------
+    desc : VehicleDescription
+
+    Returns
+    -------
+    StateSpaceMatrices
+    """
+    rows = _rows(desc)
+    n = len(desc.coordinates)
+    nw = len(desc.wheelsets)
+    ne = [law.nstates for _, _, _, law in rows]
+    nx = 2 * n + sum(ne)
+    minv = np.array([1.0 / c.mass for c in desc.coordinates])
+    K = np.diag([c.stiffness for c in desc.coordinates]).astype(float)
+    Cd = np.diag([c.damping for c in desc.coordinates]).astype(float)
+
+    A = np.zeros((nx, nx))
+    B = np.zeros((nx, 2 * nw))
+    A[:n, n:2 * n] = np.eye(n)
+    # Generalised-force rows before scaling by M^-1: Q = Fq q + Fv qd + Fx x + Bz z + Bv zd.
+    Fq, Fv = -K, -Cd
+    Fx = np.zeros((n, nx))
+    Bz = np.zeros((n, 2 * nw))
+    off = 2 * n
+    for (_, g, ev, law), m in zip(rows, ne):
+        a, b = np.asarray(law.A, float), np.asarray(law.B, float)
+        c, d = np.asarray(law.C, float), np.asarray(law.D, float)
+        dd, dr = d[0, 0], d[0, 1]
+        Fq = Fq - dd * np.outer(g, g)
+        Fv = Fv - dr * np.outer(g, g)
+        Bz[:, :nw] += dd * np.outer(g, ev)
+        Bz[:, nw:] += dr * np.outer(g, ev)
+        if m:
+            sl = slice(off, off + m)
+            Fx[:, sl] -= np.outer(g, c[0])
+            A[sl, sl] = a
+            A[sl, :n] = np.outer(b[:, 0], g)
+            A[sl, n:2 * n] = np.outer(b[:, 1], g)
+            B[sl, :nw] = -np.outer(b[:, 0], ev)
+            B[sl, nw:] = -np.outer(b[:, 1], ev)
+            off += m
+    acc_rows = slice(n, 2 * n)
+    A[acc_rows, :n] = minv[:, None] * Fq
+    A[acc_rows, n:2 * n] = minv[:, None] * Fv
+    A[acc_rows, 2 * n:] += minv[:, None] * Fx[:, 2 * n:]
+    B[acc_rows] = minv[:, None] * Bz
+
+    P = _point_rows(desc)
+    npnt = P.shape[0]
+    C = np.zeros((2 * npnt, nx))
+    D = np.zeros((2 * npnt, 2 * nw))
+    C[:npnt] = P @ A[acc_rows]
+    D[:npnt] = P @ B[acc_rows]
+    C[npnt:, :n] = P
+    return StateSpaceMatrices(A, B, C, D, desc.input_names, desc.output_names,
+                              _state_names(desc, rows))
+
+
+def to_statespace(m: StateSpaceMatrices, name: str = "vehicle") -> ct.StateSpace:
+    """Wrap assembled matrices in a named :class:`control.StateSpace`."""
+    return ct.ss(m.A, m.B, m.C, m.D, inputs=m.inputs, outputs=m.outputs, states=m.states,
+                 name=name)
+
+
+def build_interconnect(desc: VehicleDescription, name: str = "vehicle") -> ct.InterconnectedSystem:
+    """Build the vehicle with :func:`control.interconnect` over element subsystems.
+
+    Subsystems, joined by signal name:
+
+    * ``body``: inputs ``Q_<coord>`` (generalised forces), states ``q, q_dot``, outputs
+      ``<coord>``, ``<coord>_dot``, ``<coord>_ddot``;
+    * per element ``<e>_kinematics`` (static): ``q, q_dot, z, zdot, <e>_F`` to
+      ``<e>_delta, <e>_delta_dot`` and its ``Q_<coord>`` contributions ``-G^T F``
+      (outputs that share a name are summed by ``interconnect``);
+    * per element ``<e>``: the constitutive law, ``<e>_delta, <e>_delta_dot -> <e>_F``;
+    * ``points`` (static): ``q, q_ddot`` to ``a_<point>``, ``w_<point>``.
+
+    Returns
+    -------
+    control.LinearICSystem
+        With the same signal names, state order and matrices as :func:`assemble`.
+    """
+    rows = _rows(desc)
+    names = desc.coordinate_names
+    n = len(names)
+    nw = len(desc.wheelsets)
+    zin = desc.input_names
+    qd = [f"{c}_dot" for c in names]
+    qdd = [f"{c}_ddot" for c in names]
+    minv = np.diag([1.0 / c.mass for c in desc.coordinates])
+    K = np.diag([c.stiffness for c in desc.coordinates]).astype(float)
+    Cd = np.diag([c.damping for c in desc.coordinates]).astype(float)
+    body = ct.ss(
+        np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ K, -minv @ Cd]]),
+        np.vstack([np.zeros((n, n)), minv]),
+        np.vstack([np.hstack([np.eye(n), np.zeros((n, n))]),
+                   np.hstack([np.zeros((n, n)), np.eye(n)]),
+                   np.hstack([-minv @ K, -minv @ Cd])]),
+        np.vstack([np.zeros((2 * n, n)), minv]),
+        inputs=[f"Q_{c}" for c in names], outputs=names + qd + qdd,
+        states=names + qd, name="body")
+    syslist: list[ct.InputOutputSystem] = [body]
+    kin_blocks = []
+    for e, g, ev, law in rows:
+        # Kinematics: [delta; delta_dot; Q] = Dk [q; qd; z; zd; F]
+        Dk = np.zeros((2 + n, 2 * n + 2 * nw + 1))
+        Dk[0, :n] = g
+        Dk[0, 2 * n:2 * n + nw] = -ev
+        Dk[1, n:2 * n] = g
+        Dk[1, 2 * n + nw:2 * n + 2 * nw] = -ev
+        Dk[2:, -1] = -g
+        kin_blocks.append(ct.ss(
+            np.zeros((0, 0)), np.zeros((0, Dk.shape[1])), np.zeros((Dk.shape[0], 0)), Dk,
+            inputs=names + qd + zin + [f"{e.name}_F"],
+            outputs=[f"{e.name}_delta", f"{e.name}_delta_dot"] + [f"Q_{c}" for c in names],
+            name=f"{e.name}_kinematics"))
+        syslist.append(ct.ss(
+            law.A, law.B, law.C, law.D,
+            inputs=[f"{e.name}_delta", f"{e.name}_delta_dot"], outputs=[f"{e.name}_F"],
+            states=[f"{e.name}_{s}" for s in law.state_labels], name=e.name))
+    P = _point_rows(desc)
+    npnt = P.shape[0]
+    Dp = np.block([[np.zeros((npnt, n)), P], [P, np.zeros((npnt, n))]])
+    points = ct.ss(np.zeros((0, 0)), np.zeros((0, 2 * n)), np.zeros((2 * npnt, 0)), Dp,
+                   inputs=names + qdd, outputs=desc.output_names, name="points")
+    # Body first, then laws in element order: the state order of assemble().
+    syslist = syslist + kin_blocks + [points]
+    return ct.interconnect(
+        syslist, inplist=zin, outlist=desc.output_names,
+        inputs=zin, outputs=desc.output_names,
+        states=_state_names(desc, rows), name=name)

@@ -1,0 +1,48 @@
+"""The ``ayd-ss`` command line. Each subcommand lives in its own module."""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+from ._common import CliError, OneLineParser
+
+__all__ = ["main"]
+
+# Subcommand modules, in --help order; each has register(subparsers) and run(args) -> int.
+SUBCOMMANDS = ("report", "eig", "nmv", "sweep", "comfort_signal")
+
+
+def build_parser() -> OneLineParser:
+    parser = OneLineParser(
+        prog="ayd-ss",
+        description="Vertical ride comfort of railway vehicles with anti-yaw dampers.")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
+    sub.required = True
+    for name in SUBCOMMANDS:
+        try:
+            module = importlib.import_module(f"{__name__}.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name == f"{__name__}.{name}":
+                continue  # not written yet
+            raise
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the CLI; returns the exit code (2 for bad input, with one line on stderr)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except (CliError, ValueError) as exc:
+        sys.stderr.write(f"ayd-ss {args.command}: error: {exc}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write(f"ayd-ss {args.command}: interrupted\n")
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

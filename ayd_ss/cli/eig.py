@@ -1,0 +1,33 @@
+"""``ayd-ss eig``: eigenfrequencies and damping of the carbody modes."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from ._common import add_vehicle_options, vehicle_from_args
+
+HELP = "carbody eigenfrequencies (bounce, pitch, bending) and all vehicle eigenvalues"
+
+
+def register(sub) -> None:
+    p = sub.add_parser("eig", help=HELP, description=HELP)
+    add_vehicle_options(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..modal import modal_analysis
+
+    veh = vehicle_from_args(args)
+    res = modal_analysis(veh)
+    if args.json:
+        print(json.dumps(res.to_dict()))
+    else:
+        what = "without anti-yaw dampers" if args.no_ayd else (
+            f"anti-yaw dampers k={args.k:g} N/m, c={args.c:g} N s/m, alpha={args.alpha:g} deg")
+        print(f"Carbody modes, {what}")
+        print(res.table())
+        print(f"({len(res.eigenvalues)} vehicle eigenvalues; --json lists them)")
+    return 0

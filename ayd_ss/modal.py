@@ -1,0 +1,142 @@
+"""Modal analysis of the vehicle: eigenvalues, frequencies, damping, carbody modes."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from .vehicle import Vehicle
+
+__all__ = ["Mode", "ModalResult", "modal_analysis", "CARBODY_MODES"]
+
+CARBODY_MODES = {"bounce": "zc", "pitch": "thc", "bending": "Tc"}
+"""Identified carbody modes and the coordinate each is dominated by."""
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One eigenvalue of the vehicle, with its frequencies and participation.
+
+    Attributes
+    ----------
+    eigenvalue : complex
+        rad/s.
+    frequency_hz : float
+        Damped frequency ``Im(lambda)/2pi``.
+    natural_frequency_hz : float
+        ``|lambda|/2pi``.
+    damping_ratio : float
+        ``-Re(lambda)/|lambda|``.
+    participation : dict
+        Kinetic-energy fraction of each generalised coordinate in the mode shape,
+        ``m_i |v_i|^2 / sum_j m_j |v_j|^2``; sums to one.
+    """
+
+    name: str
+    eigenvalue: complex
+    frequency_hz: float
+    natural_frequency_hz: float
+    damping_ratio: float
+    participation: dict[str, float]
+
+
+@dataclass(frozen=True)
+class ModalResult:
+    """Eigenvalues of the vehicle (rigid track) and its identified carbody modes."""
+
+    eigenvalues: np.ndarray
+    modes: dict[str, Mode]
+    all_modes: tuple[Mode, ...]
+
+    def __getitem__(self, name: str) -> Mode:
+        return self.modes[name]
+
+    def to_dict(self) -> dict:
+        """The JSON form used by ``ayd-ss eig --json``."""
+        return {
+            "modes": {n: {"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio,
+                          "natural_frequency_hz": m.natural_frequency_hz}
+                      for n, m in self.modes.items()},
+            "eigenvalues": [[float(v.real), float(v.imag)] for v in self.eigenvalues],
+        }
+
+    def table(self) -> str:
+        lines = [f"{'mode':<10}{'f_d (Hz)':>10}{'f_n (Hz)':>10}{'zeta':>9}"]
+        for n, m in self.modes.items():
+            lines.append(f"{n:<10}{m.frequency_hz:>10.3f}{m.natural_frequency_hz:>10.3f}"
+                         f"{m.damping_ratio:>9.4f}")
+        return "\n".join(lines)
+
+    def _repr_html_(self) -> str:
+        rows = "".join(
+            f"<tr><td>{n}</td><td>{m.frequency_hz:.3f}</td><td>{m.natural_frequency_hz:.3f}"
+            f"</td><td>{m.damping_ratio:.4f}</td><td>{m.eigenvalue.real:.4g}"
+            f"{m.eigenvalue.imag:+.4g}j</td></tr>" for n, m in self.modes.items())
+        return ("<table><tr><th>mode</th><th>damped f (Hz)</th><th>natural f (Hz)</th>"
+                f"<th>damping ratio</th><th>eigenvalue (rad/s)</th></tr>{rows}</table>"
+                f"<p>{len(self.eigenvalues)} eigenvalues in all.</p>")
+
+
+def modal_analysis(vehicle: Vehicle | None = None) -> ModalResult:
+    """Eigen-analysis of the vehicle on a rigid track, with carbody mode identification.
+
+    Each oscillatory eigenvalue (``Im > 0``) is given the kinetic-energy participation of
+    every coordinate in its mode shape. The carbody bounce, pitch and bending modes are
+    then the one-to-one assignment (Hungarian algorithm) of modes to ``zc``, ``thc`` and
+    ``Tc`` that maximises the total participation; this stays well defined when the
+    anti-yaw dampers mix the modes, where picking the largest participation per
+    coordinate can pick one mode twice.
+
+    Parameters
+    ----------
+    vehicle : Vehicle, optional
+        Defaults to ``Vehicle()`` (k = 1e7 N/m, c = 5e5 N s/m, alpha = 10 deg).
+
+    Returns
+    -------
+    ModalResult
+
+    Examples
+    --------
+    >>> from ayd_ss import Vehicle, modal_analysis
+    >>> res = modal_analysis(Vehicle(damper=None))
+    >>> round(res["bounce"].frequency_hz, 2), round(res["pitch"].frequency_hz, 2)
+    (1.17, 1.47)
+    """
+    veh = vehicle if vehicle is not None else Vehicle()
+    m = veh.matrices
+    desc = veh.description
+    n = len(desc.coordinates)
+    lam, vec = np.linalg.eig(m.A)
+    order = np.lexsort((lam.real, np.abs(lam.imag)))
+    lam, vec = lam[order], vec[:, order]
+    mass = np.array([c.mass for c in desc.coordinates])
+    names = desc.coordinate_names
+
+    modes = []
+    for i in np.flatnonzero(lam.imag > 0):
+        v = vec[:n, i]
+        energy = mass * np.abs(v) ** 2
+        tot = energy.sum()
+        part = energy / tot if tot > 0 else energy
+        li = complex(lam[i])
+        wn = abs(li)
+        modes.append(Mode(
+            name="", eigenvalue=li, frequency_hz=li.imag / (2 * math.pi),
+            natural_frequency_hz=wn / (2 * math.pi), damping_ratio=-li.real / wn,
+            participation=dict(zip(names, map(float, part)))))
+    if len(modes) < len(CARBODY_MODES):
+        raise RuntimeError(
+            f"only {len(modes)} oscillatory modes found; cannot identify the carbody modes")
+    score = np.array([[md.participation[c] for c in CARBODY_MODES.values()] for md in modes])
+    rows, cols = linear_sum_assignment(-score)
+    ident = {}
+    for r, c in sorted(zip(rows, cols), key=lambda rc: rc[1]):
+        name = list(CARBODY_MODES)[c]
+        md = modes[r]
+        ident[name] = Mode(name, md.eigenvalue, md.frequency_hz, md.natural_frequency_hz,
+                           md.damping_ratio, md.participation)
+    return ModalResult(eigenvalues=lam, modes=ident, all_modes=tuple(modes))
