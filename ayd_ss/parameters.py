@@ -173,10 +173,11 @@ class VehicleParameters:
         return replace(self, **changes)
 
     def static_deflection(self, g: float = GRAVITY) -> float:
-        """Hand-calculation static deflection of the carbody centre under its own weight (m).
+        """Hand-calculation static deflection of the carbody at the pivots under its weight (m).
 
         Each bogie carries half the carbody weight through its secondary suspension and
-        then its primary suspension (two wheelsets); the springs are in series.
+        then its primary suspension (two wheelsets); the springs are in series. (The
+        carbody centre sits lower still, by the static bending ``X(ac) Tc``.)
         """
         g = as_float("g", g)
         load = self.mc * g / 2.0

@@ -10,7 +10,7 @@ from ._common import CliError, OneLineParser
 __all__ = ["main"]
 
 # Subcommand modules, in --help order; each has register(subparsers) and run(args) -> int.
-SUBCOMMANDS = ("report", "eig", "nmv", "sweep", "comfort_signal")
+SUBCOMMANDS = ("report", "eig", "nmv", "sweep", "fit_damper", "comfort_signal")
 
 
 def build_parser() -> OneLineParser:
@@ -27,6 +27,7 @@ def build_parser() -> OneLineParser:
                 continue  # not written yet
             raise
         module.register(sub)
+    # Subcommand module names use "_"; the commands use "-" (e.g. fit-damper).
     return parser
 
 
