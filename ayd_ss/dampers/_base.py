@@ -36,6 +36,7 @@ __all__ = [
     "law_statespace",
     "law_dynamic_stiffness",
     "PassivityWarning",
+    "warn_if_not_passive",
 ]
 
 LAW_INPUTS = ("delta", "delta_dot")
@@ -43,7 +44,10 @@ LAW_OUTPUTS = ("F",)
 
 
 class PassivityWarning(UserWarning):
-    """A damper model used in the vehicle is not passive (Re Z(j omega) < 0 somewhere)."""
+    """A damper model used in the vehicle is not passive (it can deliver net energy).
+
+    See :func:`ayd_ss.dampers.is_passive` for the criterion.
+    """
 
 
 @dataclass(frozen=True)
@@ -71,6 +75,10 @@ class DamperModel(abc.ABC):
         """The model's parameters as a plain dict (for JSON and reprs)."""
         return asdict(self)
 
+    def to_dict(self) -> dict[str, Any]:
+        """``{"model": kind, "params": parameters()}``, the JSON form of a damper file."""
+        return {"model": self.kind, "params": self.parameters()}
+
     def _repr_markdown_(self) -> str:
         rows = "\n".join(f"| `{k}` | {v:.6g} |" for k, v in self.parameters().items()
                          if isinstance(v, (int, float)))
@@ -78,7 +86,9 @@ class DamperModel(abc.ABC):
 
 
 def _named(A, B, C, D, states: list[str]) -> ct.StateSpace:
-    return ct.ss(A, B, C, D, inputs=list(LAW_INPUTS), outputs=list(LAW_OUTPUTS), states=states)
+    # dt=0 explicitly: python-control leaves a stateless system at dt=None (either time base).
+    return ct.ss(A, B, C, D, inputs=list(LAW_INPUTS), outputs=list(LAW_OUTPUTS), states=states,
+                 dt=0)
 
 
 def law_statespace(law: DamperModel | ct.StateSpace, *, what: str = "damper") -> ct.StateSpace:
@@ -159,8 +169,8 @@ def warn_if_not_passive(law: DamperModel | ct.StateSpace, what: str = "damper") 
 
     if not is_passive(law):
         warnings.warn(
-            f"{what} is not passive (Re Z(j omega) < 0 at some frequency): it can inject "
-            "energy into the vehicle",
+            f"{what} is not passive (negative loss stiffness Im Z(j omega) at some frequency, "
+            "or negative static stiffness): it can inject energy into the vehicle",
             PassivityWarning,
             stacklevel=3,
         )

@@ -1,0 +1,464 @@
+"""Damper rig data: reading, synthetic data, and least-squares fits of damper models.
+
+Test rigs report the dynamic stiffness ``Z(j omega) = K' + j K''`` of a damper against
+frequency: storage ``K'`` and loss ``K''`` stiffness, or magnitude ``|Z|`` and loss angle
+``atan2(K'', K')``. :func:`read_damper_csv` reads either form, :func:`fit_damper` fits a
+Maxwell, Zener or N-branch generalised Maxwell model to it.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import scipy.optimize
+
+from .._validation import ConvergenceError, positive_int
+from ._base import DamperModel
+from .registry import damper_from_params
+
+__all__ = ["DamperData", "FitResult", "read_damper_csv", "write_damper_csv", "fit_damper",
+           "synthetic_damper_data", "FIT_MODELS"]
+
+FREQ = "frequency_hz"
+STORAGE = "storage_stiffness_N_per_m"
+LOSS = "loss_stiffness_N_per_m"
+MAG = "stiffness_magnitude_N_per_m"
+ANGLE = "loss_angle_deg"
+
+FIT_MODELS = ("maxwell", "zener", "generalized_maxwell")
+"""Models :func:`fit_damper` fits (``gmaxwell`` is an alias of ``generalized_maxwell``)."""
+
+
+@dataclass(frozen=True, eq=False)
+class DamperData:
+    """Measured dynamic stiffness of a damper.
+
+    Parameters
+    ----------
+    frequency_hz : array
+        Test frequencies, Hz, finite and > 0.
+    storage, loss : array
+        Storage ``Re Z`` and loss ``Im Z`` stiffness, N/m, finite.
+    source : str
+        Where the data came from (a file name), for messages.
+    """
+
+    frequency_hz: np.ndarray
+    storage: np.ndarray
+    loss: np.ndarray
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        arrs = {}
+        for name in ("frequency_hz", "storage", "loss"):
+            a = np.asarray(getattr(self, name), dtype=float)
+            if a.ndim != 1:
+                raise ValueError(f"{name} has shape {a.shape}: expected a 1-D array")
+            bad = np.flatnonzero(~np.isfinite(a))
+            if bad.size:
+                raise ValueError(f"{name}[{bad[0]}]={a[bad[0]]!r} is not allowed: expected "
+                                 "finite values")
+            arrs[name] = a
+        if not (arrs["frequency_hz"].size == arrs["storage"].size == arrs["loss"].size):
+            raise ValueError("frequency_hz, storage and loss have different lengths: expected "
+                             "one value of each per test frequency")
+        if arrs["frequency_hz"].size == 0:
+            raise ValueError("damper data has no rows: expected at least one test frequency")
+        bad = np.flatnonzero(arrs["frequency_hz"] <= 0)
+        if bad.size:
+            raise ValueError(f"frequency_hz[{bad[0]}]={arrs['frequency_hz'][bad[0]]:g} is not "
+                             "allowed: expected a finite value > 0 Hz")
+        for name, a in arrs.items():
+            a.setflags(write=False)
+            object.__setattr__(self, name, a)
+
+    @classmethod
+    def from_magnitude_angle(cls, frequency_hz, magnitude, loss_angle_deg, source: str = ""):
+        """Build from ``|Z|`` (N/m) and loss angle (degrees)."""
+        mag = np.asarray(magnitude, dtype=float)
+        phi = np.radians(np.asarray(loss_angle_deg, dtype=float))
+        return cls(frequency_hz, mag * np.cos(phi), mag * np.sin(phi), source)
+
+    @property
+    def omega(self) -> np.ndarray:
+        """Angular frequencies, rad/s."""
+        return 2 * np.pi * self.frequency_hz
+
+    @property
+    def z(self) -> np.ndarray:
+        """Complex dynamic stiffness ``storage + j loss`` (N/m)."""
+        return self.storage + 1j * self.loss
+
+    @property
+    def magnitude(self) -> np.ndarray:
+        return np.abs(self.z)
+
+    @property
+    def loss_angle_deg(self) -> np.ndarray:
+        return np.degrees(np.arctan2(self.loss, self.storage))
+
+    def __len__(self) -> int:
+        return self.frequency_hz.size
+
+
+def _cell(text: str, col: str, where: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value):
+        raise ValueError(f"{where}: {col}={text.strip()!r} is not allowed: expected a finite "
+                         "number")
+    return value
+
+
+def read_damper_csv(path: str | os.PathLike) -> DamperData:
+    """Read rig data from a CSV file.
+
+    The header names ``frequency_hz`` and either ``storage_stiffness_N_per_m`` and
+    ``loss_stiffness_N_per_m``, or ``stiffness_magnitude_N_per_m`` and
+    ``loss_angle_deg``; other columns are ignored. Lines starting with ``#`` and blank
+    lines are skipped. Rows are numbered as lines of the file, from 1 (as a spreadsheet
+    shows them).
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    DamperData
+
+    Raises
+    ------
+    ValueError
+        Naming the file and row: a missing column, a missing, non-numeric or non-finite
+        cell, a frequency that is not > 0, a negative magnitude, or a loss angle outside
+        ``[-180, 180]`` degrees.
+
+    Examples
+    --------
+    >>> from importlib.resources import files
+    >>> from ayd_ss.dampers import read_damper_csv
+    >>> data = read_damper_csv(files("ayd_ss") / "data" / "synthetic_maxwell.csv")
+    >>> len(data)
+    30
+    """
+    name = os.fspath(path)
+    try:
+        fh = open(path, newline="", encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise ValueError(f"damper data file {name!r} does not exist") from None
+    with fh:
+        rows = [(i, r) for i, r in enumerate(csv.reader(fh), 1)
+                if r and any(c.strip() for c in r) and not r[0].lstrip().startswith("#")]
+    if not rows:
+        raise ValueError(f"{name}: no header row: expected columns {FREQ} and either "
+                         f"{STORAGE}, {LOSS} or {MAG}, {ANGLE}")
+    hline, header = rows[0]
+    cols = {c.strip(): j for j, c in enumerate(header)}
+    if FREQ in cols and STORAGE in cols and LOSS in cols:
+        wanted, polar = (FREQ, STORAGE, LOSS), False
+    elif FREQ in cols and MAG in cols and ANGLE in cols:
+        wanted, polar = (FREQ, MAG, ANGLE), True
+    else:
+        have = STORAGE in cols or LOSS in cols or not (MAG in cols or ANGLE in cols)
+        need = (FREQ, STORAGE, LOSS) if have else (FREQ, MAG, ANGLE)
+        missing = [c for c in need if c not in cols]
+        raise ValueError(f"{name}, row {hline} (header): missing column {missing[0]!r}: "
+                         f"expected {FREQ} and either {STORAGE}, {LOSS} or {MAG}, {ANGLE}")
+    out = np.empty((len(rows) - 1, 3))
+    for n, (line, cells) in enumerate(rows[1:]):
+        where = f"{name}, row {line}"
+        for j, col in enumerate(wanted):
+            k = cols[col]
+            if k >= len(cells) or not cells[k].strip():
+                raise ValueError(f"{where}: {col} is missing: expected a finite number")
+            out[n, j] = _cell(cells[k], col, where)
+        f, a, b = out[n]
+        if f <= 0:
+            raise ValueError(f"{where}: {FREQ}={f:g} is not allowed: expected a finite "
+                             "value > 0 Hz")
+        if polar and a < 0:
+            raise ValueError(f"{where}: {MAG}={a:g} is not allowed: expected a value >= 0")
+        if polar and not -180.0 <= b <= 180.0:
+            raise ValueError(f"{where}: {ANGLE}={b:g} is not allowed: expected degrees in "
+                             "[-180, 180]")
+    if out.shape[0] == 0:
+        raise ValueError(f"{name}: no data rows after the header (row {hline})")
+    if polar:
+        return DamperData.from_magnitude_angle(out[:, 0], out[:, 1], out[:, 2], source=name)
+    return DamperData(out[:, 0], out[:, 1], out[:, 2], source=name)
+
+
+def write_damper_csv(data: DamperData, path: str | os.PathLike, *, polar: bool = False,
+                     comment: str = "") -> None:
+    """Write rig data as CSV (storage/loss, or magnitude/loss angle with ``polar=True``)."""
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        for line in comment.splitlines():
+            fh.write(f"# {line}\n")
+        w = csv.writer(fh, lineterminator="\n")
+        if polar:
+            w.writerow([FREQ, MAG, ANGLE])
+            rows = zip(data.frequency_hz, data.magnitude, data.loss_angle_deg)
+        else:
+            w.writerow([FREQ, STORAGE, LOSS])
+            rows = zip(data.frequency_hz, data.storage, data.loss)
+        for r in rows:
+            w.writerow([f"{v:.10g}" for v in r])
+
+
+def synthetic_damper_data(model: DamperModel, frequency_hz, *, noise: float = 0.02,
+                          seed: int = 0) -> DamperData:
+    """Rig data from a known model with relative complex Gaussian noise.
+
+    ``Z_meas = Z(j omega) (1 + noise (n1 + j n2))``, ``n1, n2 ~ N(0, 1)`` independent.
+    """
+    f = np.asarray(frequency_hz, dtype=float)
+    z = model.dynamic_stiffness(2 * np.pi * f)
+    rng = np.random.default_rng(seed)
+    z = z * (1 + noise * (rng.standard_normal(f.size) + 1j * rng.standard_normal(f.size)))
+    return DamperData(f, z.real, z.imag, source=f"synthetic {model!r}")
+
+
+@dataclass(frozen=True, eq=False)
+class FitResult:
+    """Result of :func:`fit_damper`.
+
+    Attributes
+    ----------
+    kind : str
+        Registry name of the fitted model.
+    names : tuple of str
+        Parameter names (``k0, k1, c1, ...`` for the generalised Maxwell model).
+    values, stderr : array
+        Fitted values and their standard errors (SI units), from the Jacobian:
+        ``cov = (J^T J)^-1 s^2`` in log-parameters, ``s^2`` the residual variance.
+    covariance : array
+        Covariance of the parameters (SI units), by the delta method.
+    residual_norm : float
+        ``||r||`` of the relative residuals ``r = (Z_model - Z_meas)/|Z_meas|`` (real
+        and imaginary parts stacked).
+    rms_relative_residual : float
+        ``||r|| / sqrt(2 n)``, comparable to the relative measurement noise.
+    n_points, dof : int
+        Test frequencies, and degrees of freedom ``2 n - p``.
+    source : str
+        The data's source.
+    """
+
+    kind: str
+    names: tuple[str, ...]
+    values: np.ndarray
+    stderr: np.ndarray
+    covariance: np.ndarray
+    residual_norm: float
+    rms_relative_residual: float
+    n_points: int
+    dof: int
+    source: str = ""
+    nfev: int = field(default=0)
+
+    @property
+    def params(self) -> dict[str, float]:
+        return dict(zip(self.names, map(float, self.values)))
+
+    @property
+    def stderrs(self) -> dict[str, float]:
+        return dict(zip(self.names, map(float, self.stderr)))
+
+    @property
+    def model(self) -> DamperModel:
+        """The fitted :class:`DamperModel`."""
+        return damper_from_params(self.kind, **self.params)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON form: ``{"model", "params", "fit": {...}}`` (read by ``load_damper_file``)."""
+        return {
+            "model": self.kind,
+            "params": self.model.parameters(),
+            "fit": {
+                "stderr": self.stderrs,
+                "relative_stderr": {n: float(s / v) for n, v, s in
+                                    zip(self.names, self.values, self.stderr)},
+                "residual_norm": self.residual_norm,
+                "rms_relative_residual": self.rms_relative_residual,
+                "n_points": self.n_points,
+                "dof": self.dof,
+                "source": self.source,
+            },
+        }
+
+    def table(self) -> str:
+        """Plain-text table of the parameters and their standard errors."""
+        lines = [f"{'parameter':<10} {'value':>14} {'std error':>12} {'rel':>8}"]
+        for n, v, s in zip(self.names, self.values, self.stderr):
+            lines.append(f"{n:<10} {v:>14.6g} {s:>12.4g} {s / v:>8.2%}")
+        lines.append(f"rms relative residual {self.rms_relative_residual:.4g} "
+                     f"({self.n_points} points, {self.dof} dof)")
+        return "\n".join(lines)
+
+
+def _layout(kind: str, branches: int) -> tuple[tuple[str, ...], bool]:
+    """Parameter names and whether a parallel spring k0 is fitted."""
+    if kind == "maxwell":
+        return ("k", "c"), False
+    if kind == "zener":
+        return ("k0", "k", "c"), True
+    names = ["k0"] + [f"{p}{i}" for i in range(1, branches + 1) for p in ("k", "c")]
+    return tuple(names), True
+
+
+def _z_and_jac(theta: np.ndarray, s: np.ndarray, has_k0: bool):
+    """``Z`` and ``dZ/dtheta`` for log-parameters ``theta = log([k0,] k1, c1, ...)``."""
+    p = np.exp(theta)
+    z = np.zeros(s.shape, dtype=complex)
+    jac = np.empty((s.size, p.size), dtype=complex)
+    i0 = 0
+    if has_k0:
+        z += p[0]
+        jac[:, 0] = p[0]
+        i0 = 1
+    for j in range(i0, p.size, 2):
+        k, c = p[j], p[j + 1]
+        den = c * s + k
+        z += k * c * s / den
+        jac[:, j] = k * (c * s) ** 2 / den**2
+        jac[:, j + 1] = c * k**2 * s / den**2
+    return z, jac
+
+
+def _initial(data: DamperData, branches: int, has_k0: bool) -> np.ndarray:
+    """Initial guess: non-negative linear least squares on a grid of relaxation rates."""
+    w, z = data.omega, data.z
+    weight = 1.0 / np.abs(z)
+    grid = np.logspace(np.log10(w.min()) - 1, np.log10(w.max()) + 1, 25)
+    best = (np.inf, None)
+    sets = ([(i,) for i in range(grid.size)] if branches == 1 else
+            [tuple(range(i, i + step * branches, step))
+             for step in range(1, grid.size) for i in range(grid.size - step * (branches - 1))])
+    for idx in sets:
+        rates = grid[list(idx)]
+        cols = [np.ones_like(z)] if has_k0 else []
+        cols += [1j * w / (1j * w + r) for r in rates]  # branch k: k s / (s + k/c)
+        Am = np.column_stack(cols) * weight[:, None]
+        Ar = np.vstack([Am.real, Am.imag])
+        br = np.concatenate([(z * weight).real, (z * weight).imag])
+        x, rnorm = scipy.optimize.nnls(Ar, br)
+        if rnorm < best[0]:
+            best = (rnorm, (x, rates))
+    x, rates = best[1]
+    floor = 1e-3 * float(np.max(np.abs(z)))
+    x = np.maximum(x, floor)
+    theta = [np.log(x[0])] if has_k0 else []
+    for k, r in zip(x[int(has_k0):], rates):
+        theta += [np.log(k), np.log(k / r)]
+    return np.array(theta)
+
+
+def fit_damper(data: DamperData, model: str = "maxwell", *,
+               branches: int | None = None) -> FitResult:
+    """Fit a damper model to rig data by nonlinear least squares.
+
+    Minimises the relative complex error ``(Z_model - Z_meas)/|Z_meas|`` over all test
+    frequencies with :func:`scipy.optimize.least_squares`, in log-parameters (so every
+    stiffness and damping stays > 0), from a non-negative linear least-squares start on a
+    grid of relaxation rates.
+
+    Parameters
+    ----------
+    data : DamperData
+        For instance from :func:`read_damper_csv`.
+    model : {"maxwell", "zener", "generalized_maxwell"}
+        ``"gmaxwell"`` is accepted for ``"generalized_maxwell"``.
+    branches : int, optional
+        Number of Maxwell branches of the generalised Maxwell model (default 2); only
+        for that model.
+
+    Returns
+    -------
+    FitResult
+
+    Raises
+    ------
+    ValueError
+        Unknown model, ``branches`` for a model without branches, or fewer data than
+        parameters.
+    ConvergenceError
+        If the optimiser does not converge.
+
+    Examples
+    --------
+    >>> from ayd_ss.dampers import Maxwell, fit_damper, synthetic_damper_data
+    >>> data = synthetic_damper_data(Maxwell(1e7, 5e5), [0.5, 1, 2, 5, 10, 20], noise=0)
+    >>> fit = fit_damper(data, "maxwell")
+    >>> round(fit.params["k"] / 1e7, 6), round(fit.params["c"] / 5e5, 6)
+    (1.0, 1.0)
+    """
+    if not isinstance(data, DamperData):
+        raise ValueError(f"data={data!r} is not allowed: expected a DamperData "
+                         "(see read_damper_csv)")
+    kind = {"gmaxwell": "generalized_maxwell"}.get(model, model)
+    if kind not in FIT_MODELS:
+        raise ValueError(f"model={model!r} is not allowed: expected one of 'maxwell', "
+                         "'zener', 'generalized_maxwell' (or 'gmaxwell')")
+    if kind != "generalized_maxwell":
+        if branches not in (None, 1):
+            raise ValueError(f"branches={branches!r} is not allowed for model={model!r}: "
+                             "expected it only with generalized_maxwell")
+        branches = 1
+    else:
+        branches = positive_int("branches", 2 if branches is None else branches, maximum=10)
+    names, has_k0 = _layout(kind, branches)
+    m, p = len(data), len(names)
+    if 2 * m <= p:
+        raise ValueError(f"data has {m} test frequencies: {kind} with {p} parameters needs "
+                         f"at least {p // 2 + 1}")
+    s = 1j * data.omega
+    zm = data.z
+    scale = np.abs(zm)
+    if np.any(scale == 0):
+        i = int(np.flatnonzero(scale == 0)[0])
+        raise ValueError(f"data row {i} has |Z| = 0 at {data.frequency_hz[i]:g} Hz: a relative "
+                         "fit needs |Z| > 0")
+
+    def resid(theta):
+        z, _ = _z_and_jac(theta, s, has_k0)
+        r = (z - zm) / scale
+        return np.concatenate([r.real, r.imag])
+
+    def jac(theta):
+        _, jz = _z_and_jac(theta, s, has_k0)
+        jz = jz / scale[:, None]
+        return np.vstack([jz.real, jz.imag])
+
+    theta0 = _initial(data, branches, has_k0)
+    with np.errstate(over="ignore"):
+        sol = scipy.optimize.least_squares(resid, theta0, jac=jac, method="trf",
+                                           xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=2000)
+    if sol.status <= 0 or not np.all(np.isfinite(sol.x)):
+        raise ConvergenceError(f"fit of {kind} did not converge: {sol.message}")
+    theta = sol.x
+    if branches > 1:  # canonical order: branches by increasing relaxation rate k/c
+        b = theta[1:].reshape(-1, 2)
+        b = b[np.argsort(b[:, 0] - b[:, 1])]
+        theta = np.concatenate([theta[:1], b.ravel()])
+    r = resid(theta)
+    J = jac(theta)
+    dof = 2 * m - p
+    s2 = float(r @ r) / dof
+    sv = np.linalg.svd(J, compute_uv=False)
+    if sv[-1] <= np.finfo(float).eps * sv[0] * max(J.shape):
+        cov_t = np.full((p, p), np.inf)  # parameters not identifiable from these data
+    else:
+        cov_t = np.linalg.inv(J.T @ J) * s2
+    vals = np.exp(theta)
+    cov = cov_t * np.outer(vals, vals)
+    se = np.sqrt(np.diag(cov))
+    return FitResult(kind, names, vals, se, cov, float(np.sqrt(r @ r)),
+                     float(np.sqrt((r @ r) / (2 * m))), m, dof, data.source, int(sol.nfev))
