@@ -1,0 +1,508 @@
+"""Carbody acceleration variance and the comfort index NMV_z, by three methods.
+
+``method="exact"`` (default)
+    Exact wheelset delays through the pole-residue closed form of the delayed
+    cross-correlations (:func:`ayd_ss.h2.delayed_variance_modal`), falling back to the
+    observability-Gramian formula with ``expm`` (model-spec section 5) when poles come
+    too close for the residue form to be accurate.
+``method="pade"``
+    The H2 norm, by one Lyapunov equation, of the Padé state-space chain of
+    :func:`ayd_ss.chain.comfort_chain`.
+``method="frequency"``
+    The paper's route: ``(1/pi) int_0^inf G(omega) |H(j omega)|^2 d omega`` with exact
+    ``e^{-j omega tau}``, by Gauss-Legendre panels refined until two successive grids
+    agree; independent of the modal decomposition (batched linear solves).
+
+All three give the weighted RMS ``a_w`` (EN 12299 ``Wab``), ``NMV_z = 6 Phi^-1(0.95) a_w``
+and the unweighted RMS at the points C (``center``), B1 (``front``) and B2 (``rear``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.stats import norm
+
+from ._validation import ConvergenceError, UnstableSystemError, check_stable, one_of, positive
+from .delays import PadeSettings
+from .filters import wab_matrices
+from .h2 import delayed_variance_gramian, delayed_variance_modal, lyapunov_variance
+from .track import TrackSpectrum, track_spectrum
+from .vehicle import Vehicle
+
+__all__ = [
+    "Z95",
+    "POINTS",
+    "METHODS",
+    "COMFORT_SCALE",
+    "comfort_class",
+    "PointComfort",
+    "NMVResult",
+    "ComfortModel",
+    "nmv",
+    "evaluate",
+]
+
+Z95 = float(norm.ppf(0.95))
+"""``Phi^-1(0.95) = 1.6448536...``, the Gaussian 95th-percentile factor."""
+
+POINTS = {"center": "C", "front": "B1", "rear": "B2"}
+"""User-facing point names and the vehicle's output point names."""
+
+METHODS = ("exact", "pade", "frequency")
+
+COMFORT_SCALE = (
+    (1.0, "very comfortable"),
+    (2.0, "comfortable"),
+    (4.0, "medium"),
+    (5.0, "uncomfortable"),
+    (math.inf, "very uncomfortable"),
+)
+"""UIC 513 / EN 12299 comfort scale: (upper bound of NMV, meaning)."""
+
+
+def comfort_class(value: float) -> str:
+    """The UIC 513 / EN 12299 class of an NMV value (``< 1`` very comfortable ...)."""
+    if not math.isfinite(value) or value < 0:
+        raise ValueError(f"nmv={value!r} is not allowed: expected a finite value >= 0")
+    for bound, label in COMFORT_SCALE:
+        if value < bound:
+            return label
+    return COMFORT_SCALE[-1][1]  # pragma: no cover
+
+
+@dataclass(frozen=True)
+class PointComfort:
+    """Comfort at one carbody point.
+
+    Attributes
+    ----------
+    rms : float
+        Weighted RMS acceleration ``a_w`` (m/s^2, EN 12299 ``Wab``).
+    rms_unweighted : float
+        Unweighted RMS vertical acceleration (m/s^2).
+    nmv : float
+        ``6 Phi^-1(0.95) a_w``.
+    comfort : str
+        Class on the UIC 513 / EN 12299 scale.
+    """
+
+    rms: float
+    rms_unweighted: float
+    nmv: float
+    comfort: str
+
+
+@dataclass(frozen=True)
+class NMVResult:
+    """NMV_z at the carbody centre and above the bogies.
+
+    Attributes
+    ----------
+    center, front, rear : float
+        NMV_z at C, B1 and B2.
+    rms : dict
+        Weighted RMS (m/s^2) per point name.
+    rms_unweighted : dict
+        Unweighted RMS (m/s^2) per point name.
+    points : dict
+        :class:`PointComfort` per point name.
+    speed_kmh, track_A, method, weighting : ...
+        What was computed.
+    """
+
+    center: float
+    front: float
+    rear: float
+    rms: dict[str, float]
+    rms_unweighted: dict[str, float]
+    points: dict[str, PointComfort]
+    speed_kmh: float
+    track_A: float
+    method: str
+    weighting: str = "en12299"
+    info: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        """JSON form used by ``ayd-ss nmv --json``."""
+        return {
+            "center": self.center, "front": self.front, "rear": self.rear,
+            "rms": dict(self.rms), "rms_unweighted": dict(self.rms_unweighted),
+            "comfort": {k: p.comfort for k, p in self.points.items()},
+            "speed_kmh": self.speed_kmh, "track_A": self.track_A, "method": self.method,
+            "weighting": self.weighting,
+        }
+
+    def table(self) -> str:
+        lines = [f"{'point':<8}{'NMV_z':>8}{'a_w (m/s2)':>12}{'a_rms (m/s2)':>14}  comfort"]
+        for name, p in self.points.items():
+            lines.append(f"{name:<8}{p.nmv:>8.3f}{p.rms:>12.4f}{p.rms_unweighted:>14.4f}  "
+                         f"{p.comfort}")
+        return "\n".join(lines)
+
+    def _repr_html_(self) -> str:
+        rows = "".join(
+            f"<tr><td>{n}</td><td>{p.nmv:.3f}</td><td>{p.rms:.4f}</td>"
+            f"<td>{p.rms_unweighted:.4f}</td><td>{p.comfort}</td></tr>"
+            for n, p in self.points.items())
+        return (f"<p>NMV<sub>z</sub> at {self.speed_kmh:g} km/h, track A={self.track_A:.4g} "
+                f"rad m, method {self.method!r}, weighting {self.weighting}</p>"
+                "<table><tr><th>point</th><th>NMV<sub>z</sub></th><th>a<sub>w</sub> (m/s²)"
+                "</th><th>a<sub>rms</sub> (m/s²)</th><th>comfort</th></tr>"
+                f"{rows}</table>")
+
+
+def _cascade_wab(Aw, Bw, Cw):
+    return Aw, Bw[:, 0], Cw[0]
+
+
+class ComfortModel:
+    """The speed-independent part of the comfort chain of one vehicle, factorised once.
+
+    Holding one of these and calling :meth:`variances` for many speeds and tracks is how
+    sweeps stay fast: the vehicle's and the weighting filter's eigendecompositions are
+    reused; per speed only the track filter and the delays change.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    weighting : {"en12299", "iso8041"}
+        The ``Wb`` parameter set of the comfort filter (EN 12299 by default).
+
+    Raises
+    ------
+    UnstableSystemError
+        If the vehicle is not asymptotically stable (no variance exists).
+    """
+
+    def __init__(self, vehicle: Vehicle, *, weighting: str = "en12299") -> None:
+        if not isinstance(vehicle, Vehicle):
+            raise ValueError(f"vehicle={vehicle!r} is not allowed: expected an ayd_ss.Vehicle")
+        self.vehicle = vehicle
+        self.weighting = weighting
+        m = vehicle.matrices
+        self._m = m
+        npt = len(vehicle.description.points)
+        self.point_names = [p.name for p in vehicle.description.points]
+        self.nw = len(vehicle.description.wheelsets)
+        self.A = m.A
+        self.B = m.B
+        self.Ca = m.C[:npt]
+        self.Da = m.D[:npt]
+        lam, V = np.linalg.eig(self.A)
+        check_stable(self.A, "the vehicle", eigenvalues=lam)
+        Aw, Bw, Cw, Dw = (np.asarray(x, dtype=float) for x in wab_matrices(weighting))
+        self.wab = (Aw, Bw, Cw, Dw)
+        if np.any(Dw != 0):
+            raise ValueError("the comfort weighting must be strictly proper")
+        self._modal = self._modal_form(lam, V, Aw, Bw, Cw)
+
+    # -- the residue form of the delay-free paths ------------------------------------------
+    def _modal_form(self, lam, V, Aw, Bw, Cw):
+        """Poles and residues of F_pj(s) = [Wab(s)] (V_z,pj(s) + s V_zd,pj(s)), or None."""
+        nw = self.nw
+        if np.linalg.cond(V) > 1e8:
+            return None
+        Vi = np.linalg.inv(V)
+        ct_ = self.Ca @ V  # (npt, n)
+        bt = Vi @ self.B  # (n, 2nw)
+        bz, bzd = bt[:, :nw], bt[:, nw:]
+        # vehicle residues rho[p, j, k] and direct terms d[p, j]
+        rho = ct_[:, None, :] * (bz.T + lam[None, :] * bzd.T)[None, :, :]
+        d = (self.Ca @ self.B[:, nw:]) + self.Da[:, :nw]
+        if np.any(self.Da[:, nw:] != 0):
+            return None
+        mu, Vw = np.linalg.eig(Aw)
+        if np.linalg.cond(Vw) > 1e8:
+            return None
+        rw = (Cw @ Vw)[0] * np.linalg.solve(Vw, Bw)[:, 0]  # (nwab,)
+        sep = np.min(np.abs(lam[:, None] - mu[None, :])) / max(np.max(np.abs(lam)), 1.0)
+        if sep < 1e-6:
+            return None
+        wab_at_lam = (rw[None, :] / (lam[:, None] - mu[None, :])).sum(axis=1)
+        fv_at_mu = d[:, :, None] + (rho[:, :, None, :] / (mu[None, None, :, None]
+                                                          - lam[None, None, None, :])).sum(-1)
+        rho_w = np.concatenate([rho * wab_at_lam[None, None, :],
+                                fv_at_mu * rw[None, None, :]], axis=-1)
+        poles_w = np.concatenate([lam, mu])
+        return {"unweighted": (lam, rho, d), "weighted": (poles_w, rho_w, np.zeros_like(d))}
+
+    # -- exact delays ---------------------------------------------------------------------------
+    def _exact_modal(self, speed: float, track: TrackSpectrum, taus: np.ndarray):
+        g, a1, a2 = track.shaping_coefficients(speed)
+        wp = np.array([-a1, -a2], dtype=complex)
+        resw = np.array([g / (a2 - a1), g / (a1 - a2)])
+        out = []
+        for key in ("weighted", "unweighted"):
+            poles, rho, d = self._modal[key]
+            sep = np.min(np.abs(poles[:, None] - wp[None, :])) / max(a1, 1.0)
+            if sep < 1e-6:
+                return None
+            w_at = g / ((poles + a1) * (poles + a2))
+            f_at = d[:, :, None] + (rho[:, :, None, :] / (wp[None, None, :, None]
+                                                         - poles[None, None, None, :])).sum(-1)
+            res = np.concatenate([rho * w_at, f_at * resw], axis=-1)
+            out.append(delayed_variance_modal(np.concatenate([poles, wp]), res, taus))
+        return out[0], out[1]
+
+    def _exact_gramian(self, speed: float, track: TrackSpectrum, taus: np.ndarray):
+        """The robust path: per point, Lyapunov + expm on the delay-free realisation."""
+        Ws, Wb_, Wc, _ = (np.asarray(x, dtype=float) for x in track.shaping_matrices(speed))
+        nw, n = self.nw, self.A.shape[0]
+        nt = Ws.shape[0]
+        Aw, Bw, Cw, _ = self.wab
+        nwab = Aw.shape[0]
+        # x = [track copies (nw*nt), vehicle (n), Wab (nwab)]; copy j feeds z_j, zdot_j.
+        AT = np.kron(np.eye(nw), Ws)
+        Cz = np.zeros((2 * nw, nw * nt))
+        for j in range(nw):
+            Cz[j, j * nt:(j + 1) * nt] = Wc[0]
+            Cz[nw + j, j * nt:(j + 1) * nt] = Wc[1]
+        Bs = [np.concatenate([np.kron(np.eye(nw)[j], Wb_[:, 0]), np.zeros(n + nwab)])
+              for j in range(nw)]
+        weighted, unweighted = [], []
+        for p in range(self.Ca.shape[0]):
+            ca, da = self.Ca[p], self.Da[p]
+            N = nw * nt + n + nwab
+            A = np.zeros((N, N))
+            A[:nw * nt, :nw * nt] = AT
+            sv = slice(nw * nt, nw * nt + n)
+            sw = slice(nw * nt + n, N)
+            A[sv, :nw * nt] = self.B @ Cz
+            A[sv, sv] = self.A
+            A[sw, :nw * nt] = np.outer(Bw[:, 0], da @ Cz)
+            A[sw, sv] = np.outer(Bw[:, 0], ca)
+            A[sw, sw] = Aw
+            cw = np.zeros(N)
+            cw[sw] = Cw[0]
+            weighted.append(delayed_variance_gramian(A, Bs, cw, taus, what="the comfort chain"))
+            cu = np.zeros(N)
+            cu[:nw * nt] = da @ Cz
+            cu[sv] = ca
+            # the unweighted output does not see the Wab states: drop them (stable anyway)
+            keep = np.r_[0:nw * nt + n]
+            unweighted.append(delayed_variance_gramian(
+                A[np.ix_(keep, keep)], [b[keep] for b in Bs], cu[keep], taus,
+                what="the vehicle chain"))
+        return np.array(weighted), np.array(unweighted)
+
+    # -- frequency integration -----------------------------------------------------------------
+    def _frequency(self, speed: float, track: TrackSpectrum, taus: np.ndarray, *,
+                   rtol: float = 1e-10, max_points: int = 600_000):
+        lam = np.linalg.eigvals(self.A)
+        mu = np.linalg.eigvals(self.wab[0])
+        poles = np.concatenate([lam, mu])
+        # Panel width resolves the narrowest resonance and the fastest delay oscillation.
+        width = max(np.min(np.abs(poles.real)), 1e-3)
+        h = min(width, 1.0 / max(float(np.max(taus)), 1e-9), 2.0)
+        w_uniform = 2 * np.pi * 60.0
+        prev, rel = None, math.inf
+        for level in range(6):
+            hh = h / 2**level
+            npan = int(math.ceil(w_uniform / hh))
+            edges = np.concatenate([np.linspace(0.0, w_uniform, npan + 1),
+                                    w_uniform * 1.02 ** np.arange(1, 260)[1:]])
+            if (len(edges) - 1) * 8 > max_points:
+                raise ConvergenceError(
+                    f"frequency method did not converge within {max_points} points "
+                    f"(last relative change {rel:.2e} > {rtol:g}): the response is too lightly "
+                    "damped for integration on a grid; use method='exact'")
+            val = self._integrate(edges, speed, track, taus)
+            if prev is not None:
+                rel = float(np.max(np.abs(val - prev) / np.maximum(np.abs(val), 1e-300)))
+                if rel < rtol:
+                    return val[:len(val) // 2], val[len(val) // 2:]
+            prev = val
+        raise ConvergenceError(
+            f"frequency method did not converge (relative change {rel:.2e} > {rtol:g} after "
+            f"{level + 1} refinements)")
+
+    def _integrate(self, edges, speed, track, taus):
+        x, wgt = np.polynomial.legendre.leggauss(8)
+        a, b = edges[:-1, None], edges[1:, None]
+        omega = ((b - a) / 2 * x[None, :] + (b + a) / 2).ravel()
+        weights = ((b - a) / 2 * wgt[None, :]).ravel()
+        s = 1j * omega
+        n, nw = self.A.shape[0], self.nw
+        # vehicle: a = Ca (sI - A)^-1 B u + Da u, batched solves (no eigendecomposition)
+        X = np.linalg.solve(s[:, None, None] * np.eye(n)[None] - self.A[None],
+                            np.broadcast_to(self.B, (len(s),) + self.B.shape))
+        Hv = np.einsum("pn,fnu->fpu", self.Ca, X) + self.Da[None]
+        # per wheelset: z_j = e^{-s tau_j} eta, zdot_j = s e^{-s tau_j} eta
+        delay = np.exp(-s[:, None] * taus[None, :])  # (f, nw)
+        Hsum = np.einsum("fpj,fj->fp", Hv[:, :, :nw] + s[:, None, None] * Hv[:, :, nw:], delay)
+        Aw, Bw, Cw, _ = self.wab
+        m = Aw.shape[0]
+        Xw = np.linalg.solve(s[:, None, None] * np.eye(m)[None] - Aw[None],
+                             np.broadcast_to(Bw, (len(s),) + Bw.shape))
+        Hw = np.einsum("m,fm->f", Cw[0], Xw[:, :, 0])
+        G = track.temporal_psd(omega, speed)
+        integrand_u = G[:, None] * np.abs(Hsum) ** 2
+        integrand_w = integrand_u * (np.abs(Hw) ** 2)[:, None]
+        vw = (weights[:, None] * integrand_w).sum(0) / np.pi
+        vu = (weights[:, None] * integrand_u).sum(0) / np.pi
+        return np.concatenate([vw, vu])
+
+    # -- Padé chain ------------------------------------------------------------------------------
+    def _pade(self, speed: float, track: TrackSpectrum, pade: PadeSettings):
+        from .chain import chain_matrices
+
+        A, B, C, D, _ = chain_matrices(self, speed, track, pade)
+        var = lyapunov_variance(A, B, C, D, what="the Padé comfort chain")
+        npt = self.Ca.shape[0]
+        return var[:npt], var[npt:2 * npt]
+
+    # -- public ----------------------------------------------------------------------------------
+    def variances(
+        self,
+        speed: float,
+        track: str | float | TrackSpectrum = "low",
+        *,
+        method: str = "exact",
+        pade: PadeSettings | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Weighted and unweighted acceleration variances at the output points.
+
+        Parameters
+        ----------
+        speed : float
+            m/s, > 0.
+        track : str, float or TrackSpectrum
+            ``"low"``, ``"high"``, a value of ``A`` (rad m) or a spectrum.
+        method : {"exact", "pade", "frequency"}
+        pade : PadeSettings, optional
+            Only for ``method="pade"``.
+
+        Returns
+        -------
+        (ndarray, ndarray)
+            Variances (m^2/s^4) of the weighted and unweighted accelerations, in the
+            order of the vehicle's output points (C, B1, B2).
+        """
+        speed = positive("speed", speed, "m/s")
+        spec = track_spectrum(track)
+        method = one_of("method", method, METHODS)
+        taus = np.asarray(self.vehicle.params.delays(speed))
+        if method == "exact":
+            out = self._exact_modal(speed, spec, taus) if self._modal is not None else None
+            if out is None:
+                out = self._exact_gramian(speed, spec, taus)
+        elif method == "pade":
+            out = self._pade(speed, spec, pade or PadeSettings())
+        else:
+            out = self._frequency(speed, spec, taus)
+        for v in out:
+            if not np.all(np.isfinite(v)) or np.any(v <= 0):
+                raise UnstableSystemError(f"method {method!r} gave non-physical variances {v}")
+        return out
+
+    def nmv(
+        self,
+        speed_kmh: float,
+        track: str | float | TrackSpectrum = "low",
+        *,
+        method: str = "exact",
+        pade: PadeSettings | None = None,
+    ) -> NMVResult:
+        """NMV_z and RMS values at C, B1 and B2 at ``speed_kmh`` (km/h)."""
+        speed_kmh = positive("speed_kmh", speed_kmh, "km/h")
+        spec = track_spectrum(track)
+        vw, vu = self.variances(speed_kmh / 3.6, spec, method=method, pade=pade)
+        return _result(vw, vu, speed_kmh, spec, method, self.weighting)
+
+
+def _result(vw, vu, speed_kmh, spec, method, weighting) -> NMVResult:
+    names = list(POINTS)
+    rms = dict(zip(names, map(float, np.sqrt(vw))))
+    rmsu = dict(zip(names, map(float, np.sqrt(vu))))
+    nmvs = {k: 6.0 * Z95 * v for k, v in rms.items()}
+    pts = {k: PointComfort(rms[k], rmsu[k], nmvs[k], comfort_class(nmvs[k])) for k in names}
+    return NMVResult(nmvs["center"], nmvs["front"], nmvs["rear"], rms, rmsu, pts,
+                     float(speed_kmh), spec.A, method, weighting)
+
+
+def evaluate(
+    vehicle: Vehicle,
+    speed_kmh: float,
+    *,
+    track: str | float | TrackSpectrum = "low",
+    method: str = "exact",
+    weighting: str = "en12299",
+    pade: PadeSettings | None = None,
+) -> NMVResult:
+    """NMV_z of a fully specified vehicle (any damper model).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        For example ``Vehicle(damper=Zener(...), alpha=math.radians(10))``.
+    speed_kmh : float
+        Running speed, km/h, > 0.
+    track : str, float or TrackSpectrum
+        ``"low"`` (default), ``"high"``, or a value of the ORE B176 coefficient ``A``.
+    method : {"exact", "pade", "frequency"}
+    weighting : {"en12299", "iso8041"}
+    pade : PadeSettings, optional
+
+    Returns
+    -------
+    NMVResult
+
+    Examples
+    --------
+    >>> from ayd_ss import Vehicle, evaluate
+    >>> res = evaluate(Vehicle(damper=None), 200.0)
+    >>> res.center > 0 and res.points["center"].comfort in ("very comfortable", "comfortable")
+    True
+    """
+    return ComfortModel(vehicle, weighting=weighting).nmv(speed_kmh, track, method=method,
+                                                          pade=pade)
+
+
+def nmv(
+    speed_kmh: float,
+    *,
+    k: float = 1e7,
+    c: float = 5e5,
+    alpha_deg: float = 10.0,
+    anti_yaw: bool = True,
+    track: str | float | TrackSpectrum = "low",
+    method: str = "exact",
+    weighting: str = "en12299",
+    pade: PadeSettings | None = None,
+) -> NMVResult:
+    """Comfort index NMV_z of the paper's vehicle with Maxwell anti-yaw dampers.
+
+    Parameters
+    ----------
+    speed_kmh : float
+        Running speed, km/h, > 0.
+    k, c : float
+        Anti-yaw damper stiffness (N/m) and damping (N s/m).
+    alpha_deg : float
+        Mounting angle, degrees in ``[0, 90]``.
+    anti_yaw : bool
+        ``False``: the vehicle without anti-yaw dampers.
+    track : str, float or TrackSpectrum
+        ``"low"`` (A = 1.080e-6 rad m, default), ``"high"`` (4.032e-7) or any ``A``.
+    method : {"exact", "pade", "frequency"}
+        See the module docstring.
+    weighting : {"en12299", "iso8041"}
+    pade : PadeSettings, optional
+
+    Returns
+    -------
+    NMVResult
+        ``.center``, ``.front``, ``.rear`` (NMV), ``.rms``, ``.rms_unweighted``.
+
+    Examples
+    --------
+    >>> from ayd_ss import nmv
+    >>> res = nmv(300.0, k=1e7, c=5e5)
+    >>> sorted(res.rms)
+    ['center', 'front', 'rear']
+    """
+    veh = Vehicle.from_paper(k, c, alpha_deg, anti_yaw=anti_yaw)
+    return evaluate(veh, speed_kmh, track=track, method=method, weighting=weighting, pade=pade)
