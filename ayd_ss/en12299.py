@@ -114,25 +114,26 @@ def discretise(
 
 
 def _run_discrete(Ad, B0, B1, C, D, u: np.ndarray) -> np.ndarray:
-    """Run the held-input recursion from rest for a scalar input; returns ``y`` (p, N)."""
+    """Run the held-input recursion from rest; ``u`` is (N,) or (m, N); returns ``y`` (p, N)."""
     u = np.asarray(u, dtype=float)
-    v = np.outer(B0[:, 0], u[:-1]) + np.outer(B1[:, 0], u[1:])  # drive of x[n+1]
+    U = u[None, :] if u.ndim == 1 else u
+    v = B0 @ U[:, :-1] + B1 @ U[:, 1:]  # drive of x[n+1]
     lam, V = np.linalg.eig(Ad)
     if np.linalg.cond(V) < 1e8:
         # modal recursion: one first-order complex filter per mode, in C (lfilter)
         w = np.linalg.solve(V, v)
-        xi = np.zeros((lam.size, u.size), dtype=complex)
+        xi = np.zeros((lam.size, U.shape[1]), dtype=complex)
         for k, lk in enumerate(lam):
             xi[k, 1:] = signal.lfilter([1.0], [1.0, -lk], w[k])
         y = (C @ V @ xi).real
     else:  # defective or ill-conditioned modes: plain loop
         x = np.zeros(Ad.shape[0])
-        y = np.empty((C.shape[0], u.size))
+        y = np.empty((C.shape[0], U.shape[1]))
         y[:, 0] = 0.0
-        for i in range(u.size - 1):
+        for i in range(U.shape[1] - 1):
             x = Ad @ x + v[:, i]
             y[:, i + 1] = C @ x
-    return y + np.outer(D[:, 0], u)
+    return y + D @ U
 
 
 def weight_acceleration(
@@ -143,7 +144,7 @@ def weight_acceleration(
     method: str = "foh",
     remove_mean: bool = True,
 ) -> np.ndarray:
-    """Weight a sampled vertical acceleration with ``Wab`` (EN 12299 or ISO 2631 set).
+    """Weight a sampled vertical acceleration with ``Wab`` (EN 12299 or ISO 8041 set).
 
     Parameters
     ----------
@@ -151,7 +152,7 @@ def weight_acceleration(
         Vertical acceleration samples, m/s^2, uniformly sampled at ``fs``.
     fs : float
         Sample rate (Hz), >= :data:`MIN_FS_HZ`.
-    standard : {"en12299", "iso2631"}
+    standard : {"en12299", "iso8041"}
         Parameter set of ``Wb`` (see :mod:`ayd_ss.filters`).
     method : {"foh", "zoh"}
         Hold assumed between samples (see the module docstring for the error).
