@@ -6,7 +6,8 @@ import argparse
 import math
 import sys
 
-__all__ = ["CliError", "OneLineParser", "finite_float", "add_vehicle_options", "vehicle_from_args"]
+__all__ = ["CliError", "OneLineParser", "finite_float", "add_vehicle_options", "vehicle_from_args",
+           "damper_from_args", "damper_label"]
 
 
 class CliError(Exception):
@@ -32,30 +33,142 @@ def finite_float(text: str) -> float:
     return value
 
 
+class _Given(argparse.Action):
+    """Store the value and remember that the option was given (defaults are not "given")."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        setattr(namespace, self.dest, values)
+        namespace._given = getattr(namespace, "_given", set()) | {option_string}
+
+
+class _Extend(_Given):
+    def __call__(self, parser, namespace, values, option_string=None):
+        old = getattr(namespace, self.dest, None) or []
+        super().__call__(parser, namespace, [*old, *values], option_string)
+
+
 def add_vehicle_options(p: argparse.ArgumentParser) -> None:
-    """``--k --c --alpha --no-ayd`` with the paper's defaults."""
+    """``--k --c --alpha --no-ayd`` and ``--damper --damper-param --damper-file``.
+
+    ``--damper maxwell --damper-param k=2e7 c=3e5`` is the same vehicle as
+    ``--k 2e7 --c 3e5``; ``--damper-file`` reads a saved model or fit (JSON).
+    """
     g = p.add_argument_group("vehicle")
-    g.add_argument("--k", type=finite_float, default=1e7, metavar="N_PER_M",
+    g.add_argument("--k", type=finite_float, default=1e7, metavar="N_PER_M", action=_Given,
                    help="anti-yaw damper (Maxwell) stiffness, N/m (default 1e7)")
-    g.add_argument("--c", type=finite_float, default=5e5, metavar="NS_PER_M",
+    g.add_argument("--c", type=finite_float, default=5e5, metavar="NS_PER_M", action=_Given,
                    help="anti-yaw damper (Maxwell) damping, N s/m (default 5e5)")
     g.add_argument("--alpha", type=finite_float, default=10.0, metavar="DEG",
                    help="damper mounting angle to the horizontal, degrees in [0, 90] (default 10)")
     g.add_argument("--no-ayd", action="store_true", help="leave the anti-yaw dampers out")
+    g.add_argument("--damper", metavar="NAME", default=None, action=_Given,
+                   help="anti-yaw damper model: kelvin_voigt, maxwell, zener, maxwell_bushing, "
+                        "generalized_maxwell (gmaxwell), inerter_spring_damper (inerter)")
+    g.add_argument("--damper-param", metavar="KEY=VALUE", nargs="+", default=None,
+                   action=_Extend, dest="damper_param",
+                   help="parameters of --damper in SI units, e.g. k=2e7 c=3e5 "
+                        "(generalized_maxwell: k0=... k1=... c1=... k2=...)")
+    g.add_argument("--damper-file", metavar="PATH", default=None, action=_Given,
+                   help="anti-yaw damper from a JSON file (ayd-ss fit-damper --out)")
+    p.set_defaults(_given=set())
 
 
-def vehicle_from_args(args: argparse.Namespace):
-    """Build the :class:`~ayd_ss.Vehicle` the vehicle options describe."""
-    from ..vehicle import Vehicle
+def _damper_params(items: list[str], name: str) -> dict[str, float]:
+    out: dict[str, float] = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise CliError(f"--damper-param {item!r} is not allowed: expected KEY=VALUE, "
+                           "e.g. k=2e7")
+        try:
+            value = finite_float(text)
+        except argparse.ArgumentTypeError:
+            raise CliError(f"--damper-param {key}={text!r} is not allowed: expected a finite "
+                           "number") from None
+        if key in out:
+            raise CliError(f"--damper-param {key} is given twice: expected each key once")
+        out[key] = value
+    return out
 
+
+def damper_from_args(args: argparse.Namespace):
+    """The anti-yaw damper law the options describe (``None`` with ``--no-ayd``).
+
+    Raises
+    ------
+    CliError
+        For conflicting options (``--damper`` with ``--damper-file``, either of them with
+        ``--k``/``--c``, any damper option with ``--no-ayd``, ``--damper-param`` without
+        ``--damper``) and for bad names, parameters or files.
+    """
+    from ..dampers import Maxwell, damper_from_params, load_damper_file
+
+    given = getattr(args, "_given", set())
+    has_params = getattr(args, "damper_param", None) is not None
+    name, path = getattr(args, "damper", None), getattr(args, "damper_file", None)
+    kc = sorted(o for o in given if o in ("--k", "--c"))
+    if name is not None and path is not None:
+        raise CliError("--damper and --damper-file are not allowed together: expected one")
+    if (name is not None or path is not None) and kc:
+        other = "--damper" if name is not None else "--damper-file"
+        raise CliError(f"{kc[0]} is not allowed with {other}: give the parameters with "
+                       "--damper-param (or use --k/--c alone for a Maxwell damper)")
+    if has_params and name is None:
+        raise CliError("--damper-param is not allowed without --damper NAME")
+    if args.no_ayd:
+        if name is not None or path is not None:
+            raise CliError("--no-ayd is not allowed with --damper or --damper-file: expected "
+                           "one of them")
+        return None
+    try:
+        if path is not None:
+            return load_damper_file(path)
+        if name is not None:
+            return damper_from_params(name, **_damper_params(args.damper_param or [], name))
+    except ValueError as exc:
+        msg = str(exc)
+        if msg.startswith("damper="):
+            msg = "--damper " + msg[len("damper="):]
+        raise CliError(msg) from None
     if args.k < 0:
         raise CliError(f"--k={args.k:g} is not allowed: expected a stiffness > 0 N/m")
     if args.c < 0:
         raise CliError(f"--c={args.c:g} is not allowed: expected a damping > 0 N s/m")
+    try:
+        return Maxwell(k=args.k, c=args.c)
+    except ValueError as exc:
+        raise CliError(_cli_names(str(exc))) from None
+
+
+def damper_label(damper) -> str:
+    """One-line description of a damper law for CLI output, e.g. ``maxwell k=1e+07, c=5e+05``."""
+    from ..dampers import DamperModel
+
+    if damper is None:
+        return "no anti-yaw dampers"
+    if not isinstance(damper, DamperModel):
+        return "user StateSpace"
+    parts = []
+    for key, value in damper.parameters().items():
+        if isinstance(value, (list, tuple)):
+            value = "[" + ", ".join(f"{v:g}" for v in value) + "]"
+        else:
+            value = f"{value:g}"
+        parts.append(f"{key}={value}")
+    return f"{damper.kind} " + ", ".join(parts)
+
+
+def vehicle_from_args(args: argparse.Namespace):
+    """Build the :class:`~ayd_ss.Vehicle` the vehicle options describe."""
+    from ..parameters import VehicleParameters
+    from ..vehicle import Vehicle
+
     if not 0.0 <= args.alpha <= 90.0:
         raise CliError(f"--alpha={args.alpha:g} is not allowed: expected degrees in [0, 90]")
+    damper = damper_from_args(args)
     try:
-        return Vehicle.from_paper(args.k, args.c, args.alpha, anti_yaw=not args.no_ayd)
+        return Vehicle(VehicleParameters(), damper, math.radians(args.alpha))
     except ValueError as exc:
         raise CliError(_cli_names(str(exc))) from None
 
