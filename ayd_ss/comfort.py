@@ -324,6 +324,33 @@ class ComfortModel:
         a, b = edges[:-1, None], edges[1:, None]
         omega = ((b - a) / 2 * x[None, :] + (b + a) / 2).ravel()
         weights = ((b - a) / 2 * wgt[None, :]).ravel()
+        Hsum, Hw = self.track_response(omega, taus)
+        G = track.temporal_psd(omega, speed)
+        integrand_u = G[:, None] * np.abs(Hsum) ** 2
+        integrand_w = integrand_u * (np.abs(Hw) ** 2)[:, None]
+        vw = (weights[:, None] * integrand_w).sum(0) / np.pi
+        vu = (weights[:, None] * integrand_u).sum(0) / np.pi
+        return np.concatenate([vw, vu])
+
+    def track_response(self, omega: np.ndarray, taus: np.ndarray):
+        """Acceleration per unit track irregularity, with exact delays.
+
+        Parameters
+        ----------
+        omega : ndarray
+            rad/s.
+        taus : ndarray
+            Wheelset delays (s).
+
+        Returns
+        -------
+        H : ndarray (len(omega), npoints)
+            ``a_p(j omega) / eta(j omega)`` (1/s^2), ``sum_j e^{-j omega tau_j}
+            (H_z,pj + j omega H_zdot,pj)``, by batched linear solves.
+        Hw : ndarray (len(omega),)
+            The comfort weighting ``Wab(j omega)``.
+        """
+        omega = np.asarray(omega, dtype=float)
         s = 1j * omega
         n, nw = self.A.shape[0], self.nw
         # vehicle: a = Ca (sI - A)^-1 B u + Da u, batched solves (no eigendecomposition)
@@ -331,19 +358,63 @@ class ComfortModel:
                             np.broadcast_to(self.B, (len(s),) + self.B.shape))
         Hv = np.einsum("pn,fnu->fpu", self.Ca, X) + self.Da[None]
         # per wheelset: z_j = e^{-s tau_j} eta, zdot_j = s e^{-s tau_j} eta
-        delay = np.exp(-s[:, None] * taus[None, :])  # (f, nw)
+        delay = np.exp(-s[:, None] * np.asarray(taus)[None, :])  # (f, nw)
         Hsum = np.einsum("fpj,fj->fp", Hv[:, :, :nw] + s[:, None, None] * Hv[:, :, nw:], delay)
         Aw, Bw, Cw, _ = self.wab
         m = Aw.shape[0]
         Xw = np.linalg.solve(s[:, None, None] * np.eye(m)[None] - Aw[None],
                              np.broadcast_to(Bw, (len(s),) + Bw.shape))
         Hw = np.einsum("m,fm->f", Cw[0], Xw[:, :, 0])
-        G = track.temporal_psd(omega, speed)
-        integrand_u = G[:, None] * np.abs(Hsum) ** 2
-        integrand_w = integrand_u * (np.abs(Hw) ** 2)[:, None]
-        vw = (weights[:, None] * integrand_w).sum(0) / np.pi
-        vu = (weights[:, None] * integrand_u).sum(0) / np.pi
-        return np.concatenate([vw, vu])
+        return Hsum, Hw
+
+    def psd(
+        self,
+        f_hz: np.ndarray,
+        speed: float,
+        track: str | float | TrackSpectrum = "low",
+        *,
+        weighted: bool = False,
+    ) -> np.ndarray:
+        """One-sided PSD of the carbody vertical acceleration, (m/s^2)^2/Hz.
+
+        ``G_a(f) = 2 G(2 pi f) |H(j 2 pi f)|^2`` so that ``int_0^inf G_a(f) df`` is the
+        variance (model-spec section 4 convention).
+
+        Parameters
+        ----------
+        f_hz : array_like
+            Frequencies, Hz, >= 0.
+        speed : float
+            m/s.
+        track : str, float or TrackSpectrum
+        weighted : bool
+            Apply the comfort weighting ``Wab``.
+
+        Returns
+        -------
+        ndarray (len(f_hz), npoints)
+            Columns in point order C, B1, B2.
+        """
+        f = np.atleast_1d(np.asarray(f_hz, dtype=float))
+        if not np.all(np.isfinite(f)) or np.any(f < 0):
+            raise ValueError("f_hz is not allowed: expected finite frequencies >= 0 Hz")
+        speed = positive("speed", speed, "m/s")
+        spec = track_spectrum(track)
+        omega = 2 * np.pi * f
+        H, Hw = self.track_response(omega, np.asarray(self.vehicle.params.delays(speed)))
+        G = 2.0 * spec.temporal_psd(omega, speed)[:, None] * np.abs(H) ** 2
+        if weighted:
+            G = G * (np.abs(Hw) ** 2)[:, None]
+        return G
+
+    def variances_batch(
+        self, speeds: np.ndarray, track: str | float | TrackSpectrum = "low"
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Exact-delay variances for many speeds (m/s): arrays (len(speeds), npoints)."""
+        sp = np.atleast_1d(np.asarray(speeds, dtype=float))
+        out = [self.variances(float(v), track) for v in sp]
+        return (np.array([o[0] for o in out]).reshape(len(sp), -1),
+                np.array([o[1] for o in out]).reshape(len(sp), -1))
 
     # -- Padé chain ------------------------------------------------------------------------------
     def _pade(self, speed: float, track: TrackSpectrum, pade: PadeSettings):
