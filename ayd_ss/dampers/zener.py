@@ -31,7 +31,7 @@ class Zener(DamperModel):
     --------
     >>> from ayd_ss.dampers import Zener
     >>> law = Zener(k0=1e6, k=1e7, c=5e5)
-    >>> abs(law.dynamic_stiffness(0.0)[0])
+    >>> float(abs(law.dynamic_stiffness(0.0)[0]))
     1000000.0
     """
 
