@@ -2,19 +2,49 @@
 
 The data flow, one module per step:
 parameters -> bending -> dampers (constitutive laws) -> elements/layout (description)
--> assembly/vehicle -> modal; track, delays, filters -> chain -> comfort -> studies
+-> assembly/vehicle -> modal; track, delays, filters -> chain -> comfort/psd -> studies
 -> plots/CLI.
 """
 
+from ._validation import ConvergenceError as ConvergenceError
+from ._validation import UnstableSystemError as UnstableSystemError
 from .bending import BendingMode as BendingMode
 from .bending import bending_mode as bending_mode
+from .chain import comfort_chain as comfort_chain
+from .comfort import ComfortModel as ComfortModel
+from .comfort import NMVResult as NMVResult
+from .comfort import PointComfort as PointComfort
+from .comfort import comfort_class as comfort_class
+from .comfort import evaluate as evaluate
+from .comfort import nmv as nmv
+from .dampers import DamperModel as DamperModel
+from .dampers import GeneralizedMaxwell as GeneralizedMaxwell
+from .dampers import InerterSpringDamper as InerterSpringDamper
+from .dampers import KelvinVoigt as KelvinVoigt
+from .dampers import Maxwell as Maxwell
+from .dampers import MaxwellBushing as MaxwellBushing
+from .dampers import PassivityWarning as PassivityWarning
+from .dampers import Zener as Zener
+from .dampers import check_passivity as check_passivity
+from .dampers import damper_from_params as damper_from_params
+from .dampers import fit_damper as fit_damper
+from .dampers import is_passive as is_passive
+from .dampers import load_damper_file as load_damper_file
+from .dampers import read_damper_csv as read_damper_csv
+from .dampers import save_damper_file as save_damper_file
+from .delays import PadeSettings as PadeSettings
 from .elements import Coordinate as Coordinate
 from .elements import Element as Element
 from .elements import OutputPoint as OutputPoint
 from .elements import VehicleDescription as VehicleDescription
+from .filters import wab as wab
 from .modal import ModalResult as ModalResult
 from .modal import modal_analysis as modal_analysis
 from .parameters import VehicleParameters as VehicleParameters
+from .psd import acceleration_psd as acceleration_psd
+from .track import TRACK_QUALITY as TRACK_QUALITY
+from .track import TrackSpectrum as TrackSpectrum
+from .track import track_spectrum as track_spectrum
 from .vehicle import Vehicle as Vehicle
 from .vehicle import vehicle_system as vehicle_system
 

@@ -99,10 +99,13 @@ def check_stable(A: np.ndarray, what: str, *, eigenvalues: np.ndarray | None = N
     lam = np.linalg.eigvals(A) if eigenvalues is None else eigenvalues
     if lam.size == 0:
         return
-    worst = lam[np.argmax(lam.real)]
-    # A tiny relative margin separates "marginally stable" (undamped) from stable.
-    scale = max(1.0, float(np.max(np.abs(lam))))
-    if worst.real >= -1e-12 * scale:
+    # Relative to each eigenvalue's own magnitude: an undamped mode computes as
+    # Re ~ +-1e-16 |lambda| and is refused, while a slow but genuinely stable pole in a
+    # stiff system (-20 beside -5e14) is not.
+    ratio = lam.real / np.maximum(np.abs(lam), 1e-300)
+    i = int(np.argmax(ratio))
+    worst = lam[i]
+    if ratio[i] >= -1e-12 or not np.isfinite(worst):
         raise UnstableSystemError(
             f"{what} is not asymptotically stable: eigenvalue {worst.real:.6g}"
             f"{worst.imag:+.6g}j has a non-negative real part"
