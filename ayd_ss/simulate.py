@@ -191,7 +191,7 @@ def simulate_comfort(
 
     Examples
     --------
-    >>> from ayd_ss import simulate_comfort
+    >>> from ayd_ss.simulate import simulate_comfort
     >>> res = simulate_comfort(300.0, duration_s=300.0, seed=1, fs=200.0)  # doctest: +SKIP
     >>> res.center.nmv_standard < res.center.nmv_gaussian  # doctest: +SKIP
     True
