@@ -19,6 +19,8 @@ def test_eig_table_defaults(capsys):
     assert main(["eig"]) == 0
     out = capsys.readouterr().out
     assert "k=1e+07" in out and "bounce" in out and "bending" in out
+    assert main(["eig", "--damper", "zener", "--damper-param", "k0=1e5", "k=1e7", "c=5e5"]) == 0
+    assert "zener" in capsys.readouterr().out
 
 
 def test_eig_json_with_dampers_has_their_states(capsys):

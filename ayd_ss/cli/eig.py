@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from ._common import add_vehicle_options, vehicle_from_args
+from ._common import add_vehicle_options, damper_label, vehicle_from_args
 
 HELP = "carbody eigenfrequencies (bounce, pitch, bending) and all vehicle eigenvalues"
 
@@ -25,8 +25,9 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(res.to_dict()))
     else:
-        what = "without anti-yaw dampers" if args.no_ayd else (
-            f"anti-yaw dampers k={args.k:g} N/m, c={args.c:g} N s/m, alpha={args.alpha:g} deg")
+        what = damper_label(veh.damper)
+        if veh.damper is not None:
+            what = f"anti-yaw dampers {what}, alpha={args.alpha:g} deg"
         print(f"Carbody modes, {what}")
         print(res.table())
         print(f"({len(res.eigenvalues)} vehicle eigenvalues; --json lists them)")

@@ -6,7 +6,7 @@ import argparse
 import json
 import math
 
-from ._common import CliError, add_vehicle_options, finite_float, vehicle_from_args
+from ._common import CliError, add_vehicle_options, damper_label, finite_float, vehicle_from_args
 
 HELP = "comfort index NMV_z (EN 12299, Gaussian form) at the carbody centre and bogies"
 
@@ -53,5 +53,6 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(f"NMV_z at {args.speed:g} km/h, track A={res.track_A:.4g} rad m, "
               f"method {args.method}, weighting {args.weighting}")
+        print(f"anti-yaw dampers: {damper_label(veh.damper)}")
         print(res.table())
     return 0
