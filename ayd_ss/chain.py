@@ -131,5 +131,6 @@ def comfort_chain(
     for p in points:
         blocks.append(wab(weighting, input=f"a_{p}", output=f"aw_{p}", prefix=f"wab_{p}"))
     outs = _outputs(points)
+    # The vehicle's displacement outputs are not part of the chain.
     return ct.interconnect(blocks, inplist=["w"], outlist=outs, inputs=["w"], outputs=outs,
-                           name="comfort_chain")
+                           ignore_outputs=[f"w_{p}" for p in points], name="comfort_chain")
