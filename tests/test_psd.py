@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+from scipy.integrate import simpson
 
 from ayd_ss import Vehicle
 from ayd_ss.comfort import ComfortModel
@@ -10,10 +11,10 @@ from ayd_ss.psd import acceleration_psd
 def test_psd_integrates_to_the_exact_variance(speed_kmh):
     model = ComfortModel(Vehicle())
     vw, vu = model.variances(speed_kmh / 3.6, "low")
-    f = np.linspace(0.0, 150.0, 300_001)
+    f = np.linspace(0.0, 150.0, 30_001)
     for weighted, ref in ((False, vu), (True, vw)):
         G = acceleration_psd(model, speed_kmh, f, weighted=weighted)
-        got = [np.trapezoid(G[p], f) for p in ("center", "front", "rear")]
+        got = [simpson(G[p], x=f) for p in ("center", "front", "rear")]
         assert np.allclose(got, ref, rtol=2e-4)
 
 
