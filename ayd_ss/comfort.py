@@ -2,9 +2,10 @@
 
 ``method="exact"`` (default)
     Exact wheelset delays through the pole-residue closed form of the delayed
-    cross-correlations (:func:`ayd_ss.h2.delayed_variance_modal`), falling back to the
-    observability-Gramian formula with ``expm`` (model-spec section 5) when poles come
-    too close for the residue form to be accurate.
+    cross-correlations (:func:`ayd_ss.h2.shaped_delayed_variances`, batched over speeds),
+    falling back to the observability-Gramian formula with ``expm`` (model-spec section 5)
+    when the eigenvector matrix is ill-conditioned or poles come too close for the
+    residue form to be accurate.
 ``method="pade"``
     The H2 norm, by one Lyapunov equation, of the Padé state-space chain of
     :func:`ayd_ss.chain.comfort_chain`.
@@ -21,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 from scipy.stats import norm
@@ -28,7 +30,12 @@ from scipy.stats import norm
 from ._validation import ConvergenceError, UnstableSystemError, check_stable, one_of, positive
 from .delays import PadeSettings
 from .filters import wab_matrices
-from .h2 import delayed_variance_gramian, delayed_variance_modal, lyapunov_variance
+from .h2 import (
+    delayed_variance_gramian,
+    lyapunov_variance,
+    shaped_delayed_variances,
+    shaped_paths,
+)
 from .track import TrackSpectrum, track_spectrum
 from .vehicle import Vehicle
 
@@ -154,22 +161,39 @@ class NMVResult:
                 f"{rows}</table>")
 
 
-def _cascade_wab(Aw, Bw, Cw):
-    return Aw, Bw[:, 0], Cw[0]
+@lru_cache(maxsize=8)
+def _wab_modal(weighting: str):
+    """The comfort filter and its modal form, shared by every model (read-only arrays)."""
+    Aw, Bw, Cw, Dw = (np.array(x, dtype=float) for x in wab_matrices(weighting))
+    if np.any(Dw != 0):
+        raise ValueError("the comfort weighting must be strictly proper")
+    mu, Vw = np.linalg.eig(Aw)
+    modal = None
+    if np.linalg.cond(Vw) <= 1e8:
+        rw = (Cw @ Vw)[0] * np.linalg.solve(Vw, Bw)[:, 0]  # residues of Wab at mu
+        modal = (mu, rw)
+    for a in (Aw, Bw, Cw, Dw, *(modal or ())):
+        a.flags.writeable = False
+    return (Aw, Bw, Cw, Dw), modal
 
 
 class ComfortModel:
     """The speed-independent part of the comfort chain of one vehicle, factorised once.
 
-    Holding one of these and calling :meth:`variances` for many speeds and tracks is how
-    sweeps stay fast: the vehicle's and the weighting filter's eigendecompositions are
-    reused; per speed only the track filter and the delays change.
+    Holding one of these and calling :meth:`variances` or :meth:`variances_batch` for many
+    speeds and tracks is how sweeps stay fast: the vehicle is eigendecomposed once, the
+    weighting filter's modal form is shared by all models, and the delay-free paths
+    track -> vehicle -> ``Wab`` are reduced once to their values at the mirrored poles;
+    per speed only the track filter's two poles and the delays change.
 
     Parameters
     ----------
     vehicle : Vehicle
     weighting : {"en12299", "iso8041"}
         The ``Wb`` parameter set of the comfort filter (EN 12299 by default).
+    cond_limit : float
+        Largest accepted condition number (1-norm) of the vehicle's eigenvector matrix
+        for the closed-form path; above it, every speed uses the Gramian + ``expm`` path.
 
     Raises
     ------
@@ -177,9 +201,11 @@ class ComfortModel:
         If the vehicle is not asymptotically stable (no variance exists).
     """
 
-    def __init__(self, vehicle: Vehicle, *, weighting: str = "en12299") -> None:
+    def __init__(self, vehicle: Vehicle, *, weighting: str = "en12299",
+                 cond_limit: float = 1e8) -> None:
         if not isinstance(vehicle, Vehicle):
             raise ValueError(f"vehicle={vehicle!r} is not allowed: expected an ayd_ss.Vehicle")
+        self.cond_limit = positive("cond_limit", cond_limit)
         self.vehicle = vehicle
         self.weighting = weighting
         m = vehicle.matrices
@@ -193,59 +219,75 @@ class ComfortModel:
         self.Da = m.D[:npt]
         lam, V = np.linalg.eig(self.A)
         check_stable(self.A, "the vehicle", eigenvalues=lam)
-        Aw, Bw, Cw, Dw = (np.asarray(x, dtype=float) for x in wab_matrices(weighting))
-        self.wab = (Aw, Bw, Cw, Dw)
-        if np.any(Dw != 0):
-            raise ValueError("the comfort weighting must be strictly proper")
-        self._modal = self._modal_form(lam, V, Aw, Bw, Cw)
+        self.wab, wab_modal = _wab_modal(weighting)
+        # wheelset distances behind the first one: tau_j = dist_j / speed
+        self._dist = np.asarray(vehicle.params.delays(1.0), dtype=float)
+        self._modal = None if wab_modal is None else self._modal_form(lam, V, *wab_modal)
 
     # -- the residue form of the delay-free paths ------------------------------------------
-    def _modal_form(self, lam, V, Aw, Bw, Cw):
-        """Poles and residues of F_pj(s) = [Wab(s)] (V_z,pj(s) + s V_zd,pj(s)), or None."""
+    def _modal_form(self, lam, V, mu, rw):
+        """Paths F_pj(s) = [Wab(s)] (V_z,pj(s) + s V_zd,pj(s)) as :class:`ShapedPaths`, or None.
+
+        None when the closed form would be inaccurate: an ill-conditioned (nearly
+        defective) eigenvector matrix, a vehicle pole on a ``Wab`` pole, or a direct
+        feed-through of the rate inputs (``s V_zd`` would be improper).
+        """
         nw = self.nw
-        if np.linalg.cond(V) > 1e8:
-            return None
-        Vi = np.linalg.inv(V)
-        ct_ = self.Ca @ V  # (npt, n)
-        bt = Vi @ self.B  # (n, 2nw)
-        bz, bzd = bt[:, :nw], bt[:, nw:]
-        # vehicle residues rho[p, j, k] and direct terms d[p, j]
-        rho = ct_[:, None, :] * (bz.T + lam[None, :] * bzd.T)[None, :, :]
-        d = (self.Ca @ self.B[:, nw:]) + self.Da[:, :nw]
         if np.any(self.Da[:, nw:] != 0):
             return None
-        mu, Vw = np.linalg.eig(Aw)
-        if np.linalg.cond(Vw) > 1e8:
+        try:
+            Vi = np.linalg.inv(V)
+        except np.linalg.LinAlgError:
             return None
-        rw = (Cw @ Vw)[0] * np.linalg.solve(Vw, Bw)[:, 0]  # (nwab,)
+        if not np.all(np.isfinite(Vi)) or (
+                np.linalg.norm(V, 1) * np.linalg.norm(Vi, 1) > self.cond_limit):
+            return None
         sep = np.min(np.abs(lam[:, None] - mu[None, :])) / max(np.max(np.abs(lam)), 1.0)
         if sep < 1e-6:
             return None
-        wab_at_lam = (rw[None, :] / (lam[:, None] - mu[None, :])).sum(axis=1)
-        fv_at_mu = d[:, :, None] + (rho[:, :, None, :] / (mu[None, None, :, None]
-                                                          - lam[None, None, None, :])).sum(-1)
-        rho_w = np.concatenate([rho * wab_at_lam[None, None, :],
-                                fv_at_mu * rw[None, None, :]], axis=-1)
+        ct_ = self.Ca @ V  # (npt, n)
+        bt = Vi @ self.B  # (n, 2nw)
+        # vehicle residues rho[p, j, k] and direct terms d[p, j] of V_z + s V_zd
+        rho = ct_[:, None, :] * (bt[:, :nw].T + lam[:, None].T * bt[:, nw:].T)[None, :, :]
+        d = (self.Ca @ self.B[:, nw:]) + self.Da[:, :nw]
         poles_w = np.concatenate([lam, mu])
-        return {"unweighted": (lam, rho, d), "weighted": (poles_w, rho_w, np.zeros_like(d))}
+
+        def vehicle_at(s):  # (npt, nw, len(s))
+            return d[:, :, None] + np.einsum("pjk,ks->pjs", rho, 1.0 / (s[None, :] - lam[:, None]))
+
+        def wab_at(s):
+            return np.einsum("k,ks->s", rw, 1.0 / (s[None, :] - mu[:, None]))
+
+        rho_w = np.concatenate([rho * wab_at(lam)[None, None, :],
+                                vehicle_at(mu) * rw[None, None, :]], axis=-1)
+        unweighted = shaped_paths(lam, rho, d, vehicle_at(-lam))
+        weighted = shaped_paths(poles_w, rho_w, np.zeros_like(d),
+                                vehicle_at(-poles_w) * wab_at(-poles_w)[None, None, :])
+        return {"unweighted": unweighted, "weighted": weighted}
 
     # -- exact delays ---------------------------------------------------------------------------
-    def _exact_modal(self, speed: float, track: TrackSpectrum, taus: np.ndarray):
-        g, a1, a2 = track.shaping_coefficients(speed)
-        wp = np.array([-a1, -a2], dtype=complex)
-        resw = np.array([g / (a2 - a1), g / (a1 - a2)])
-        out = []
-        for key in ("weighted", "unweighted"):
-            poles, rho, d = self._modal[key]
-            sep = np.min(np.abs(poles[:, None] - wp[None, :])) / max(a1, 1.0)
-            if sep < 1e-6:
-                return None
-            w_at = g / ((poles + a1) * (poles + a2))
-            f_at = d[:, :, None] + (rho[:, :, None, :] / (wp[None, None, :, None]
-                                                         - poles[None, None, None, :])).sum(-1)
-            res = np.concatenate([rho * w_at, f_at * resw], axis=-1)
-            out.append(delayed_variance_modal(np.concatenate([poles, wp]), res, taus))
+    def _modal_ok(self, a1, a2) -> np.ndarray:
+        """Per speed: the track filter's poles are far enough from the paths' poles."""
+        poles = self._modal["weighted"].poles
+        wp = np.stack([-np.asarray(a1, float), -np.asarray(a2, float)], axis=-1)  # (b, 2)
+        sep = np.min(np.abs(poles[None, None, :] - wp[:, :, None]), axis=(1, 2))
+        return sep / np.maximum(a1, 1.0) >= 1e-6
+
+    def _exact_modal_batch(self, g, a1, a2, taus):
+        out = [shaped_delayed_variances(self._modal[key], g, a1, a2, taus)
+               for key in ("weighted", "unweighted")]
         return out[0], out[1]
+
+    def _exact_modal(self, speed: float, track: TrackSpectrum, taus: np.ndarray):
+        """Closed form at one speed (any delays), or None when poles come too close."""
+        if self._modal is None:
+            return None
+        g, a1, a2 = track.shaping_coefficients(speed)
+        g, a1, a2 = np.array([g]), np.array([a1]), np.array([a2])
+        if not self._modal_ok(a1, a2)[0]:
+            return None
+        w, u = self._exact_modal_batch(g, a1, a2, np.asarray(taus, dtype=float)[None, :])
+        return w[0], u[0]
 
     def _exact_gramian(self, speed: float, track: TrackSpectrum, taus: np.ndarray):
         """The robust path: per point, Lyapunov + expm on the delay-free realisation."""
@@ -408,13 +450,57 @@ class ComfortModel:
         return G
 
     def variances_batch(
-        self, speeds: np.ndarray, track: str | float | TrackSpectrum = "low"
+        self, speeds_m_s: np.ndarray, track: str | float | TrackSpectrum = "low"
     ) -> tuple[np.ndarray, np.ndarray]:
-        """Exact-delay variances for many speeds (m/s): arrays (len(speeds), npoints)."""
-        sp = np.atleast_1d(np.asarray(speeds, dtype=float))
-        out = [self.variances(float(v), track) for v in sp]
-        return (np.array([o[0] for o in out]).reshape(len(sp), -1),
-                np.array([o[1] for o in out]).reshape(len(sp), -1))
+        """Exact-delay variances for many speeds at once (the vectorised fast path).
+
+        Parameters
+        ----------
+        speeds_m_s : array_like
+            Speeds (m/s), each finite and > 0.
+        track : str, float or TrackSpectrum
+
+        Returns
+        -------
+        (ndarray, ndarray)
+            Weighted and unweighted variances (m^2/s^4), each of shape
+            ``(len(speeds_m_s), npoints)``, equal to :meth:`variances` speed by speed.
+            Speeds at which the closed form is refused (a track-filter pole on a vehicle
+            pole) fall back to the Gramian + ``expm`` path individually.
+
+        Examples
+        --------
+        >>> from ayd_ss import Vehicle
+        >>> from ayd_ss.comfort import ComfortModel
+        >>> vw, vu = ComfortModel(Vehicle()).variances_batch([50.0, 60.0, 70.0])
+        >>> vw.shape, vu.shape
+        ((3, 3), (3, 3))
+        """
+        sp = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
+        if sp.ndim != 1 or not np.all(np.isfinite(sp)) or np.any(sp <= 0):
+            bad = sp.ravel()[~(np.isfinite(sp.ravel()) & (sp.ravel() > 0))]
+            shown = bad[0] if bad.size else sp.shape
+            raise ValueError(f"speeds_m_s={shown!r} is not allowed: expected a 1-D array of "
+                             "finite speeds > 0 m/s")
+        spec = track_spectrum(track)
+        return self._batch(sp, spec)
+
+    def _batch(self, sp: np.ndarray, spec: TrackSpectrum):
+        coef = np.array([spec.shaping_coefficients(v) for v in sp]).reshape(-1, 3)
+        g, a1, a2 = coef[:, 0], coef[:, 1], coef[:, 2]
+        taus = self._dist[None, :] / sp[:, None]
+        npt = self.Ca.shape[0]
+        vw = np.empty((len(sp), npt))
+        vu = np.empty((len(sp), npt))
+        ok = self._modal_ok(a1, a2) if self._modal is not None else np.zeros(len(sp), bool)
+        if np.any(ok):
+            vw[ok], vu[ok] = self._exact_modal_batch(g[ok], a1[ok], a2[ok], taus[ok])
+        for i in np.flatnonzero(~ok):  # rare: the robust path, one speed at a time
+            vw[i], vu[i] = self._exact_gramian(float(sp[i]), spec, taus[i])
+        for v in (vw, vu):
+            if not np.all(np.isfinite(v)) or np.any(v <= 0):
+                raise UnstableSystemError(f"method 'exact' gave non-physical variances {v}")
+        return vw, vu
 
     # -- Padé chain ------------------------------------------------------------------------------
     def _pade(self, speed: float, track: TrackSpectrum, pade: PadeSettings):
@@ -455,12 +541,11 @@ class ComfortModel:
         speed = positive("speed", speed, "m/s")
         spec = track_spectrum(track)
         method = one_of("method", method, METHODS)
-        taus = np.asarray(self.vehicle.params.delays(speed))
         if method == "exact":
-            out = self._exact_modal(speed, spec, taus) if self._modal is not None else None
-            if out is None:
-                out = self._exact_gramian(speed, spec, taus)
-        elif method == "pade":
+            vw, vu = self._batch(np.array([speed]), spec)
+            return vw[0], vu[0]
+        taus = np.asarray(self.vehicle.params.delays(speed))
+        if method == "pade":
             out = self._pade(speed, spec, pade or PadeSettings())
         else:
             out = self._frequency(speed, spec, taus)

@@ -11,12 +11,19 @@ Three numerical kernels, all on plain numpy matrices:
   delay-free paths, ``g_j(t) = sum_k r_jk exp(p_k t)``, for which the delayed
   cross-correlations are closed forms. No Lyapunov solve and no matrix exponential:
   the fast path. It refuses (``None``) when its assumptions fail (close poles).
+* :func:`shaped_paths` and :func:`shaped_delayed_variances`: the same closed form
+  reorganised for a fixed set of delay-free paths behind a varying second-order shaping
+  filter (the track), batched over speeds. Everything that does not depend on the filter
+  (the paths' values at their mirrored poles) is computed once; per batch item only
+  ``O(npaths^2 npoles)`` exponentials and one small matrix product remain.
 
 python-control's ``norm(sys, 2)`` is not used: without slycot it returns ``inf`` for
 stable systems whose Gramian has slightly negative eigenvalues (see the project's notes).
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
@@ -27,6 +34,9 @@ __all__ = [
     "lyapunov_variance",
     "delayed_variance_gramian",
     "delayed_variance_modal",
+    "ShapedPaths",
+    "shaped_paths",
+    "shaped_delayed_variances",
 ]
 
 
@@ -152,3 +162,128 @@ def delayed_variance_modal(
     b = np.conj(r)[..., None, :, :] * e_m[..., None, :, :, :]  # (..., out, j, l, m)
     t = np.einsum("...ojlk,...km->...ojlm", a, kern)
     return (t * b).sum(axis=(-1, -2, -3)).real
+
+
+@dataclass(frozen=True, eq=False)
+class ShapedPaths:
+    """Speed-independent data of delay-free paths ``F_j(s)`` for :func:`shaped_delayed_variances`.
+
+    Build with :func:`shaped_paths`. Arrays are read-only.
+
+    Attributes
+    ----------
+    poles : ndarray (npoles,)
+        Simple stable poles ``p_m`` of the paths, closed under conjugation.
+    residues : ndarray (nout, npaths, npoles)
+        ``F_j(s) = d_j + sum_m R_jm / (s - p_m)`` per output.
+    direct : ndarray (nout, npaths)
+        Feed-through ``d_j``.
+    q_pairs : ndarray (nout, npaths, npaths, npoles)
+        ``Q_jlm = R_lm F_j(-p_m)``: the cross-correlation weights of path ``l`` seen by
+        path ``j`` at pole ``m`` (the filter enters only as a factor per pole).
+    """
+
+    poles: np.ndarray
+    residues: np.ndarray
+    direct: np.ndarray
+    q_pairs: np.ndarray
+
+
+def shaped_paths(
+    poles: np.ndarray, residues: np.ndarray, direct: np.ndarray,
+    mirror: np.ndarray | None = None,
+) -> ShapedPaths:
+    """Precompute the filter-independent part of :func:`shaped_delayed_variances`.
+
+    Parameters
+    ----------
+    poles : ndarray (npoles,)
+        Simple, stable poles of the delay-free paths.
+    residues : ndarray (nout, npaths, npoles)
+        Residues ``R_jm`` per output.
+    direct : ndarray (nout, npaths)
+        Feed-through ``d_j`` of each path (zero for a strictly proper path).
+    mirror : ndarray (nout, npaths, npoles), optional
+        ``F_j(-p_m)``, if the caller can evaluate it more accurately than the residue
+        sum (e.g. as a product of cascade factors); by default from the residues.
+
+    Returns
+    -------
+    ShapedPaths
+    """
+    p = np.asarray(poles, dtype=complex)
+    r = np.asarray(residues, dtype=complex)
+    d = np.asarray(direct, dtype=float)
+    if mirror is None:
+        mirror = d[..., None] + np.einsum("ojk,km->ojm", r, 1.0 / (-p[None, :] - p[:, None]))
+    m = np.asarray(mirror, dtype=complex)
+    q = m[:, :, None, :] * r[:, None, :, :]  # (out, j, l, m) = F_j(-p_m) R_lm
+    for a in (p, r, d, q):
+        a.flags.writeable = False
+    return ShapedPaths(p, r, d, q)
+
+
+def shaped_delayed_variances(
+    paths: ShapedPaths, gain: np.ndarray, a1: np.ndarray, a2: np.ndarray, taus: np.ndarray
+) -> np.ndarray:
+    """Variances of ``y = sum_j e^{-s tau_j} W(s) F_j(s) w`` for a batch of filters and delays.
+
+    ``W(s) = gain / ((s + a1)(s + a2))`` with ``a1 != a2``, both > 0, and unit white noise
+    ``w``. With ``h_j`` the impulse response of ``W F_j`` and ``Phi_jl(D) = int h_j(t)
+    h_l(t + D) dt = sum_m r_lm e^{p_m D} H_j(-p_m)`` (``p_m`` the poles of ``h_l``,
+    ``D >= 0``), ``var = sum_j Phi_jj(0) + 2 sum_{tau_j > tau_l} Phi_jl(tau_j - tau_l)``.
+    At the paths' own poles ``r_lm H_j(-p_m) = Q_jlm W(p_m) W(-p_m)``, and
+    ``W(p) W(-p) = gain^2 / ((a1^2 - p^2)(a2^2 - p^2))``; the two filter poles are
+    handled through ``F_j(+-a1)``, ``F_j(+-a2)``.
+
+    Parameters
+    ----------
+    paths : ShapedPaths
+    gain, a1, a2 : ndarray (nbatch,)
+        Filter coefficients per batch item. The caller keeps ``-a1, -a2`` away from the
+        paths' poles (the residue form loses accuracy as they meet).
+    taus : ndarray (nbatch, npaths)
+        Delays (s), any order.
+
+    Returns
+    -------
+    ndarray (nbatch, nout)
+        Variances.
+    """
+    p, R, d, Q = paths.poles, paths.residues, paths.direct, paths.q_pairs
+    nout, nj, K = R.shape
+    g = np.asarray(gain, dtype=float).reshape(-1)
+    a1 = np.asarray(a1, dtype=float).reshape(-1)
+    a2 = np.asarray(a2, dtype=float).reshape(-1)
+    taus = np.asarray(taus, dtype=float).reshape(len(g), nj)
+    iu, ju = np.triu_indices(nj, 1)
+    dt = taus[:, iu] - taus[:, ju]  # (b, pair): tau_a - tau_b for the pair (a, b)
+    adt = np.abs(dt)
+    # Phi_ab(dt) counts twice when a is the later path, Phi_ba(-dt) when b is; equal
+    # delays count both orders once.
+    w_ab = np.where(dt > 0, 2.0, np.where(dt == 0, 1.0, 0.0))
+    w_ba = 2.0 - w_ab
+    # -- the paths' own poles -----------------------------------------------------------
+    p2 = p * p
+    c = (g * g)[:, None] / ((a1 * a1)[:, None] - p2[None, :]) / ((a2 * a2)[:, None] - p2[None, :])
+    E = np.exp(adt[:, :, None] * p[None, None, :]) * c[:, None, :]  # (b, pair, m)
+    # einsum, not matmul: these products are small, and a threaded BLAS call on a busy
+    # machine costs far more than the arithmetic.
+    fixed = (np.einsum("bpm,opm->bo", E * w_ab[:, :, None], Q[:, iu, ju, :])
+             + np.einsum("bpm,opm->bo", E * w_ba[:, :, None], Q[:, ju, iu, :])
+             + np.einsum("bm,om->bo", c, np.einsum("ojjm->om", Q))).real
+    # -- the filter's poles -a1, -a2 ----------------------------------------------------
+    s = np.stack([-a1, -a2, a1, a2], axis=1)  # (b, 4)
+    inv = 1.0 / (s[:, :, None] - p[None, None, :])  # (b, 4, m)
+    F = np.einsum("bqm,ojm->bqoj", inv, R).real + d[None, None]
+    total = fixed
+    rho = (g / (a2 - a1), g / (a1 - a2))  # residues of W at -a1, -a2
+    w_mirror = (g / (2 * a1 * (a1 + a2)), g / (2 * a2 * (a1 + a2)))  # W(a1), W(a2)
+    for i, a in enumerate((a1, a2)):
+        Fq, Fm = F[:, i], F[:, i + 2]  # F_l(-a) of the earlier path, F_j(+a) of the later
+        e = np.exp(-a[:, None] * adt)  # (b, pair)
+        cross = (np.einsum("bp,bop->bo", w_ab * e, Fm[:, :, iu] * Fq[:, :, ju])
+                 + np.einsum("bp,bop->bo", w_ba * e, Fm[:, :, ju] * Fq[:, :, iu]))
+        diag = np.einsum("boj,boj->bo", Fm, Fq)
+        total = total + (rho[i] * w_mirror[i])[:, None] * (diag + cross)
+    return total
