@@ -1,0 +1,198 @@
+"""``ayd-ss sweep``: NMV_z over a grid of speed, k, c and alpha, to NetCDF, resumable."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import math
+import sys
+import time
+
+import numpy as np
+
+from ._common import CliError, damper_from_args, damper_label
+from .nmv import track_arg
+
+HELP = "NMV_z over a grid of speed, k, c, alpha (and PSDs, eigenfrequencies) to NetCDF"
+
+EPILOG = """\
+Lists are space-separated; START:STOP:STEP is an inclusive range, e.g.
+  ayd-ss sweep --speed 20:350:2 --k 5e6 1e7 5e7 --c 1e5 5e5 1e6 --alpha 10 --out r.nc
+An interrupted sweep (Ctrl-C, kill) resumes when re-run with the same options and --out.
+"""
+
+
+def parse_list(option: str, tokens: list[str]) -> list[float]:
+    """Space-separated numbers and inclusive ``START:STOP:STEP`` ranges, in order."""
+    out: list[float] = []
+    for tok in tokens:
+        parts = tok.split(":")
+        try:
+            nums = [float(p) for p in parts]
+        except ValueError:
+            raise CliError(f"{option} {tok!r} is not allowed: expected a number or "
+                           "START:STOP:STEP") from None
+        if not all(math.isfinite(x) for x in nums) or len(nums) not in (1, 3):
+            raise CliError(f"{option} {tok!r} is not allowed: expected a finite number or "
+                           "START:STOP:STEP")
+        if len(nums) == 1:
+            out.append(nums[0])
+            continue
+        start, stop, step = nums
+        if step <= 0 or stop < start:
+            raise CliError(f"{option} {tok!r} is not allowed: expected START:STOP:STEP with "
+                           "STEP > 0 and STOP >= START")
+        n = int(math.floor((stop - start) / step + 1e-9)) + 1
+        if n > 1_000_000:
+            raise CliError(f"{option} {tok!r} is not allowed: expected at most 1e6 values")
+        out.extend(float(v) for v in start + step * np.arange(n))
+    return out
+
+
+def register(sub) -> None:
+    p = sub.add_parser("sweep", help=HELP, description=HELP, epilog=EPILOG,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--speed", nargs="+", required=True, metavar="KMH",
+                   help="running speeds, km/h (> 0)")
+    g = p.add_argument_group("vehicle")
+    g.add_argument("--k", nargs="+", default=None, metavar="N_PER_M",
+                   help="Maxwell anti-yaw damper stiffness values, N/m (default 1e7)")
+    g.add_argument("--c", nargs="+", default=None, metavar="NS_PER_M",
+                   help="Maxwell anti-yaw damper damping values, N s/m (default 5e5)")
+    g.add_argument("--alpha", nargs="+", default=["10"], metavar="DEG",
+                   help="mounting angles, degrees in [0, 90] (default 10)")
+    g.add_argument("--no-ayd", action="store_true", help="leave the anti-yaw dampers out")
+    g.add_argument("--damper", metavar="NAME", default=None,
+                   help="anti-yaw damper model (kelvin_voigt, maxwell, zener, maxwell_bushing, "
+                        "generalized_maxwell, inerter_spring_damper)")
+    g.add_argument("--damper-param", metavar="KEY=VALUES", nargs="+", default=None,
+                   action="extend", dest="damper_param",
+                   help="parameters of --damper, SI units; a comma list or START:STOP:STEP "
+                        "sweeps that parameter, e.g. k=1e7,2e7 c=5e5")
+    g.add_argument("--damper-file", metavar="PATH", default=None,
+                   help="anti-yaw damper from a JSON file (ayd-ss fit-damper --out)")
+    p.add_argument("--track", nargs="+", type=track_arg, default=["low"], metavar="low|high|A",
+                   help="track quality or ORE B176 A values, rad m (default low)")
+    p.add_argument("--psd", nargs="+", default=None, metavar="HZ",
+                   help="also store the acceleration PSD at these frequencies, Hz")
+    p.add_argument("--modal", action="store_true",
+                   help="also store the carbody eigenfrequencies and damping ratios")
+    p.add_argument("--method", choices=["exact", "pade", "frequency"], default="exact",
+                   help="variance method (default exact)")
+    p.add_argument("--weighting", choices=["en12299", "iso8041"], default="en12299",
+                   help="Wb parameter set (default EN 12299)")
+    p.add_argument("--jobs", type=int, default=None, metavar="N",
+                   help="worker processes (default: all cores; 1 runs in this process)")
+    p.add_argument("--chunk-size", type=int, default=None, metavar="N",
+                   help="vehicles per task and per checkpoint (default: automatic)")
+    p.add_argument("--out", required=True, metavar="PATH", help="NetCDF output file")
+    p.add_argument("--fresh", action="store_true",
+                   help="recompute everything instead of resuming")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def _damper_params(items: list[str]) -> tuple[list[str], dict[str, object]]:
+    """``KEY=VALUES`` items -> (scalar items for damper_from_args, params with lists)."""
+    scalar, params = [], {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise CliError(f"--damper-param {item!r} is not allowed: expected KEY=VALUE, "
+                           "e.g. k=2e7")
+        if key in params:
+            raise CliError(f"--damper-param {key} is given twice: expected each key once")
+        values = parse_list(f"--damper-param {key}=", [t for t in text.split(",") if t])
+        if not values:
+            raise CliError(f"--damper-param {item!r} is not allowed: expected a value")
+        params[key] = values[0] if len(values) == 1 and "," not in text and ":" not in text \
+            else values
+        scalar.append(f"{key}={values[0]!r}")
+    return scalar, params
+
+
+def _grid_kwargs(args: argparse.Namespace) -> dict:
+    """The sweep() keywords the vehicle options describe (conflicts as one-line errors)."""
+    given = {o for o, v in (("--k", args.k), ("--c", args.c)) if v is not None}
+    scalar, params = _damper_params(args.damper_param) if args.damper_param else ([], None)
+    ns = argparse.Namespace(
+        k=parse_list("--k", args.k)[0] if args.k else 1e7,
+        c=parse_list("--c", args.c)[0] if args.c else 5e5,
+        no_ayd=args.no_ayd, damper=args.damper, damper_file=args.damper_file,
+        damper_param=scalar if args.damper_param is not None else None, _given=given)
+    alpha = parse_list("--alpha", args.alpha)
+    for a in alpha:
+        if not 0.0 <= a <= 90.0:
+            raise CliError(f"--alpha={a:g} is not allowed: expected degrees in [0, 90]")
+    kw: dict = {"alpha_deg": alpha}
+    if args.no_ayd and given:
+        raise CliError(f"{sorted(given)[0]} is not allowed with --no-ayd: expected one of them")
+    if args.no_ayd or args.damper is not None or args.damper_file is not None:
+        damper = damper_from_args(ns)  # the shared checks and the single-model forms
+        if damper is None:
+            kw["anti_yaw"] = False
+        elif params is not None and any(isinstance(v, list) for v in params.values()):
+            kw.update(damper=args.damper, damper_params=params)
+        else:
+            kw["damper"] = damper
+        return kw
+    if args.damper_param is not None:
+        damper_from_args(ns)  # raises: --damper-param without --damper
+    kw["k"] = parse_list("--k", args.k) if args.k else [1e7]
+    kw["c"] = parse_list("--c", args.c) if args.c else [5e5]
+    return kw
+
+
+class _StderrLines(logging.Handler):
+    def emit(self, record: logging.LogRecord) -> None:
+        sys.stderr.write(f"ayd-ss sweep: {record.getMessage()}\n")
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..sweep import parts_dir, sweep
+
+    speeds = parse_list("--speed", args.speed)
+    for v in speeds:
+        if v <= 0:
+            raise CliError(f"--speed={v:g} is not allowed: expected speeds > 0 km/h")
+    if args.jobs is not None and args.jobs < 1:
+        raise CliError(f"--jobs={args.jobs} is not allowed: expected an integer >= 1")
+    if args.chunk_size is not None and args.chunk_size < 1:
+        raise CliError(f"--chunk-size={args.chunk_size} is not allowed: expected an "
+                       "integer >= 1")
+    kw = _grid_kwargs(args)
+    psd = parse_list("--psd", args.psd) if args.psd else None
+    track = args.track[0] if len(args.track) == 1 else list(args.track)
+    logger = logging.getLogger("ayd_ss.sweep")
+    handler = _StderrLines(logging.INFO)
+    logger.addHandler(handler)
+    old_level = logger.level
+    logger.setLevel(logging.INFO)
+    t0 = time.perf_counter()
+    try:
+        ds = sweep(speeds, track=track, psd_f_hz=psd, modal=args.modal, method=args.method,
+                   weighting=args.weighting, jobs=args.jobs, chunk_size=args.chunk_size,
+                   out=args.out, resume=not args.fresh,
+                   progress=False if args.no_progress else None, **kw)
+    except KeyboardInterrupt:
+        sys.stderr.write(f"ayd-ss sweep: interrupted; finished chunks are kept in "
+                         f"{parts_dir(args.out)}; re-run the same command to resume\n")
+        return 130
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(old_level)
+    elapsed = time.perf_counter() - t0
+    main_var = ds["nmv"] if "nmv" in ds else ds["status"]
+    sizes = ", ".join(f"{d}: {n}" for d, n in main_var.sizes.items())
+    bad = int((ds.status.astype(str).str.startswith("error")).sum())
+    what = ("no anti-yaw dampers" if not kw.get("anti_yaw", True)
+            else damper_label(kw["damper"]) if "damper" in kw and "damper_params" not in kw
+            else f"{kw['damper']} grid" if "damper" in kw else "maxwell k x c grid")
+    print(f"wrote {args.out}: {sizes}; {what}; {bad} failed configuration(s); "
+          f"{elapsed:.1f} s")
+    if bad:
+        first = next(s for s in ds.status.values.ravel() if str(s).startswith("error"))
+        print(f"first failure: {first}")
+    return 0
+
