@@ -1,7 +1,7 @@
 """Execute every tutorial notebook in ``notebooks/`` and check what the issue asks of it.
 
 Each notebook runs in a fresh ``python3`` kernel (nbclient), with the working directory
-``notebooks/`` and ``MPLBACKEND=Agg`` (no display needed). Around the notebook's own cells
+``notebooks/``, ``MPLBACKEND=Agg`` (no display needed) and single-threaded BLAS. Around the notebook's own cells
 the test adds
 
 * a first cell that turns every warning into an error, so a notebook that warns fails;
@@ -100,6 +100,10 @@ def test_committed_without_outputs(path):
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
 def test_notebook_executes(path, monkeypatch):
     monkeypatch.setenv("MPLBACKEND", "Agg")  # inherited by the kernel
+    # Single-threaded BLAS: on this shared 2-core machine OpenBLAS threads oversubscribe the
+    # cores and made the Padé cells ~30x slower (19.5 s against 0.6 s for 48 Lyapunov solves).
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        monkeypatch.setenv(var, "1")
     nb = _load(path)
     n_own = len(nb.cells)
     nb.cells.insert(0, nbformat.v4.new_code_cell(PRELUDE))
