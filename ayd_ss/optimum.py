@@ -175,7 +175,7 @@ def optimal_damping(
 
     Examples
     --------
-    >>> from ayd_ss import optimal_damping
+    >>> from ayd_ss.optimum import optimal_damping
     >>> opt = optimal_damping(1e7)
     >>> 1e4 < opt.c < 1e7 and opt.nmv < opt.nmv_no_ayd
     True
@@ -284,7 +284,7 @@ def table3(
 
     Examples
     --------
-    >>> from ayd_ss import table3
+    >>> from ayd_ss.optimum import table3
     >>> len(table3().rows)
     9
     """

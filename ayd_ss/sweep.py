@@ -510,7 +510,7 @@ def sweep(
 
     Examples
     --------
-    >>> from ayd_ss import sweep
+    >>> from ayd_ss.sweep import sweep
     >>> ds = sweep([100, 200], k=[5e6, 1e7], c=5e5, jobs=1)
     >>> ds.nmv.dims
     ('speed_kmh', 'k', 'c', 'alpha_deg', 'point')
