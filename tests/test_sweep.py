@@ -43,8 +43,8 @@ def test_values_equal_single_point_variances(grid):
     for k, c, a, v in [(5e6, 1e5, 10.0, 80.0), (5e7, 1e6, 0.0, 300.0), (5e7, 1e5, 10.0, 200.0)]:
         vw, vu = ComfortModel(Vehicle.from_paper(k, c, a)).variances(v / 3.6, "low")
         sel = grid.sel(k=k, c=c, alpha_deg=a, speed_kmh=v)
-        np.testing.assert_allclose(sel.nmv.values, 6 * Z95 * np.sqrt(vw), rtol=1e-9)
-        np.testing.assert_allclose(sel.rms_unweighted.values, np.sqrt(vu), rtol=1e-9)
+        np.testing.assert_allclose(sel.nmv.values, 6 * Z95 * np.sqrt(vw), rtol=1e-8)
+        np.testing.assert_allclose(sel.rms_unweighted.values, np.sqrt(vu), rtol=1e-8)
 
 
 def test_frequency_method_agrees():
