@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
-from .dampers import law_statespace
+from .dampers._base import law_matrices
 from .elements import VehicleDescription
 
 __all__ = ["StateSpaceMatrices", "assemble", "build_interconnect", "to_statespace"]
@@ -42,20 +42,24 @@ class StateSpaceMatrices:
 
 
 def _rows(desc: VehicleDescription):
-    """Kinematic rows and law matrices per element, in description order."""
+    """Kinematic rows (lists) and law matrices per element, in description order."""
     names = desc.coordinate_names
     cidx = {n: i for i, n in enumerate(names)}
     widx = {w: i for i, w in enumerate(desc.wheelsets)}
+    n, nw = len(names), len(desc.wheelsets)
+    seen: dict[int, object] = {}  # elements often share one law object: validate it once
     out = []
     for e in desc.elements:
-        g = np.zeros(len(names))
+        g = [0.0] * n
         for k, v in e.G.items():
             g[cidx[k]] = v
-        ev = np.zeros(len(desc.wheelsets))
+        ev = [0.0] * nw
         for k, v in e.E.items():
             ev[widx[k]] = v
-        law = law_statespace(e.law, what=f"law of element {e.name!r}")
-        out.append((e, g, ev, law))
+        law = seen.get(id(e.law))
+        if law is None:
+            law = seen[id(e.law)] = law_matrices(e.law, what=f"law of element {e.name!r}")
+        out.append((e, g, ev, law))  # plain lists: stacked by the callers in one call
     return out
 
 
@@ -94,42 +98,52 @@ def assemble(desc: VehicleDescription) -> StateSpaceMatrices:
     rows = _rows(desc)
     n = len(desc.coordinates)
     nw = len(desc.wheelsets)
+    nel = len(rows)
     ne = [law.nstates for _, _, _, law in rows]
-    nx = 2 * n + sum(ne)
-    minv = np.array([1.0 / c.mass for c in desc.coordinates])
-    K = np.diag([c.stiffness for c in desc.coordinates]).astype(float)
-    Cd = np.diag([c.damping for c in desc.coordinates]).astype(float)
+    nl = sum(ne)
+    nx = 2 * n + nl
+    mkc = np.array([(c.mass, c.stiffness, c.damping) for c in desc.coordinates], dtype=float)
+    # Stack the elements: kinematic rows G (nel, n), wheelset rows Ev (nel, nw) and the
+    # feed-through dd, dr of each law.
+    G = np.array([g for _, g, _, _ in rows], dtype=float).reshape(nel, n)
+    Ev = np.array([ev for _, _, ev, _ in rows], dtype=float).reshape(nel, nw)
+    Dl = np.array([law.D[0, :2] for _, _, _, law in rows], dtype=float).reshape(nel, 2)
 
     A = np.zeros((nx, nx))
     B = np.zeros((nx, 2 * nw))
     A[:n, n:2 * n] = np.eye(n)
-    # Generalised-force rows before scaling by M^-1: Q = Fq q + Fv qd + Fx x + Bz z + Bv zd.
-    Fq, Fv = -K, -Cd
-    Fx = np.zeros((n, nx))
-    Bz = np.zeros((n, 2 * nw))
-    off = 2 * n
-    for (_, g, ev, law), m in zip(rows, ne):
-        a, b = np.asarray(law.A, float), np.asarray(law.B, float)
-        c, d = np.asarray(law.C, float), np.asarray(law.D, float)
-        dd, dr = d[0, 0], d[0, 1]
-        Fq = Fq - dd * np.outer(g, g)
-        Fv = Fv - dr * np.outer(g, g)
-        Bz[:, :nw] += dd * np.outer(g, ev)
-        Bz[:, nw:] += dr * np.outer(g, ev)
-        if m:
-            sl = slice(off, off + m)
-            Fx[:, sl] -= np.outer(g, c[0])
-            A[sl, sl] = a
-            A[sl, :n] = np.outer(b[:, 0], g)
-            A[sl, n:2 * n] = np.outer(b[:, 1], g)
-            B[sl, :nw] = -np.outer(b[:, 0], ev)
-            B[sl, nw:] = -np.outer(b[:, 1], ev)
-            off += m
+    # Generalised forces before scaling by M^-1, F = [Fq, Fv, Fx] x + Bz [z; zd]: each
+    # element adds -G^T F_e with F_e = C_e x_e + dd delta + dr delta_dot, delta = G q - E z.
+    F = np.zeros((n, nx))
+    GdT = G.T * Dl[:, 0]
+    GrT = G.T * Dl[:, 1]
+    F[:, :n] = -(GdT @ G)
+    F[:, n:2 * n] = -(GrT @ G)
+    i = np.arange(n)
+    F[i, i] -= mkc[:, 1]  # the coordinates' own stiffness and damping
+    F[i, n + i] -= mkc[:, 2]
+    Bz = np.concatenate([GdT @ Ev, GrT @ Ev], axis=1)
+    if nl:
+        own = np.repeat(np.arange(nel), ne)  # element of each law state
+        dyn = [law for _, _, _, law in rows if law.nstates]
+        bl = np.concatenate([law.B for law in dyn])  # (nl, 2)
+        cl = np.concatenate([law.C[0] for law in dyn])  # (nl,)
+        o0 = 2 * n
+        for law in dyn:  # block diagonal of the laws
+            o1 = o0 + law.nstates
+            A[o0:o1, o0:o1] = law.A
+            o0 = o1
+        Gs, Es = G[own], Ev[own]
+        sl = slice(2 * n, nx)
+        A[sl, :n] = bl[:, :1] * Gs
+        A[sl, n:2 * n] = bl[:, 1:] * Gs
+        B[sl, :nw] = -bl[:, :1] * Es
+        B[sl, nw:] = -bl[:, 1:] * Es
+        F[:, 2 * n:] = -(Gs * cl[:, None]).T
     acc_rows = slice(n, 2 * n)
-    A[acc_rows, :n] = minv[:, None] * Fq
-    A[acc_rows, n:2 * n] = minv[:, None] * Fv
-    A[acc_rows, 2 * n:] += minv[:, None] * Fx[:, 2 * n:]
-    B[acc_rows] = minv[:, None] * Bz
+    minv = 1.0 / mkc[:, :1]
+    A[acc_rows] = minv * F
+    B[acc_rows] = minv * Bz
 
     P = _point_rows(desc)
     npnt = P.shape[0]
@@ -191,10 +205,10 @@ def build_interconnect(desc: VehicleDescription, name: str = "vehicle") -> ct.In
         # Kinematics: [delta; delta_dot; Q] = Dk [q; qd; z; zd; F]
         Dk = np.zeros((2 + n, 2 * n + 2 * nw + 1))
         Dk[0, :n] = g
-        Dk[0, 2 * n:2 * n + nw] = -ev
+        Dk[0, 2 * n:2 * n + nw] = -np.asarray(ev, dtype=float)
         Dk[1, n:2 * n] = g
-        Dk[1, 2 * n + nw:2 * n + 2 * nw] = -ev
-        Dk[2:, -1] = -g
+        Dk[1, 2 * n + nw:2 * n + 2 * nw] = -np.asarray(ev, dtype=float)
+        Dk[2:, -1] = -np.asarray(g, dtype=float)
         kin_blocks.append(ct.ss(
             np.zeros((0, 0)), np.zeros((0, Dk.shape[1])), np.zeros((Dk.shape[0], 0)), Dk,
             inputs=names + qd + zin + [f"{e.name}_F"],

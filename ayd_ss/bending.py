@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy.optimize import brentq
@@ -110,7 +111,12 @@ def bending_mode(
     >>> round(float(mode.shape(0.0)), 5)
     1.23729
     """
-    p = params or VehicleParameters()
+    return _bending_mode(params or VehicleParameters(), int(quadrature_points))
+
+
+@lru_cache(maxsize=64)
+def _bending_mode(p: VehicleParameters, quadrature_points: int) -> BendingMode:
+    # cached per (frozen, hashable) parameter set: sweeps rebuild vehicles many times
     L = p.Lc
     z = FIRST_ROOT
     beta = z / L

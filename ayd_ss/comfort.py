@@ -250,33 +250,36 @@ class ComfortModel:
         # vehicle residues rho[p, j, k] and direct terms d[p, j] of V_z + s V_zd
         rho = ct_[:, None, :] * (bt[:, :nw].T + lam[:, None].T * bt[:, nw:].T)[None, :, :]
         d = (self.Ca @ self.B[:, nw:]) + self.Da[:, :nw]
-        poles_w = np.concatenate([lam, mu])
-
-        def vehicle_at(s):  # (npt, nw, len(s))
-            return d[:, :, None] + np.einsum("pjk,ks->pjs", rho, 1.0 / (s[None, :] - lam[:, None]))
-
-        def wab_at(s):
-            return np.einsum("k,ks->s", rw, 1.0 / (s[None, :] - mu[:, None]))
-
-        rho_w = np.concatenate([rho * wab_at(lam)[None, None, :],
-                                vehicle_at(mu) * rw[None, None, :]], axis=-1)
-        unweighted = shaped_paths(lam, rho, d, vehicle_at(-lam))
-        weighted = shaped_paths(poles_w, rho_w, np.zeros_like(d),
-                                vehicle_at(-poles_w) * wab_at(-poles_w)[None, None, :])
-        return {"unweighted": unweighted, "weighted": weighted}
+        poles = np.concatenate([lam, mu])
+        # V_j and Wab at the poles and at the mirrored poles, in one evaluation each
+        at = np.concatenate([mu, -poles])
+        v_at = d[:, :, None] + np.einsum("pjk,ks->pjs", rho, 1.0 / (at[None, :] - lam[:, None]))
+        w_at = np.einsum("k,ks->s", rw, 1.0 / (np.concatenate([lam, -poles])[None, :]
+                                               - mu[:, None]))
+        n, nm = len(lam), len(mu)
+        v_mu, v_mirror = v_at[:, :, :nm], v_at[:, :, nm:]
+        w_lam, w_mirror = w_at[:n], w_at[n:]
+        # rows 0..npt-1: weighted Wab (V_z + s V_zd); then unweighted (no residue at mu)
+        res_w = np.concatenate([rho * w_lam, v_mu * rw], axis=-1)
+        res_u = np.concatenate([rho, np.zeros_like(v_mu)], axis=-1)
+        paths = shaped_paths(
+            poles, np.concatenate([res_w, res_u]),
+            np.concatenate([np.zeros_like(d), d]),
+            np.concatenate([v_mirror * w_mirror, v_mirror]))
+        return {"paths": paths, "npt": d.shape[0]}
 
     # -- exact delays ---------------------------------------------------------------------------
     def _modal_ok(self, a1, a2) -> np.ndarray:
         """Per speed: the track filter's poles are far enough from the paths' poles."""
-        poles = self._modal["weighted"].poles
-        wp = np.stack([-np.asarray(a1, float), -np.asarray(a2, float)], axis=-1)  # (b, 2)
-        sep = np.min(np.abs(poles[None, None, :] - wp[:, :, None]), axis=(1, 2))
-        return sep / np.maximum(a1, 1.0) >= 1e-6
+        poles = self._modal["paths"].poles
+        wp = np.stack([a1, a2], axis=-1)  # (b, 2): the poles are -a1, -a2
+        sep = np.abs(poles + wp[:, :, None]).min(axis=(1, 2))
+        return sep >= 1e-6 * np.maximum(a1, 1.0)
 
     def _exact_modal_batch(self, g, a1, a2, taus):
-        out = [shaped_delayed_variances(self._modal[key], g, a1, a2, taus)
-               for key in ("weighted", "unweighted")]
-        return out[0], out[1]
+        v = shaped_delayed_variances(self._modal["paths"], g, a1, a2, taus)
+        npt = self._modal["npt"]
+        return v[:, :npt], v[:, npt:]
 
     def _exact_modal(self, speed: float, track: TrackSpectrum, taus: np.ndarray):
         """Closed form at one speed (any delays), or None when poles come too close."""
@@ -488,18 +491,22 @@ class ComfortModel:
     def _batch(self, sp: np.ndarray, spec: TrackSpectrum):
         coef = np.array([spec.shaping_coefficients(v) for v in sp]).reshape(-1, 3)
         g, a1, a2 = coef[:, 0], coef[:, 1], coef[:, 2]
-        taus = self._dist[None, :] / sp[:, None]
-        npt = self.Ca.shape[0]
-        vw = np.empty((len(sp), npt))
-        vu = np.empty((len(sp), npt))
+        taus = self._dist / sp[:, None]
         ok = self._modal_ok(a1, a2) if self._modal is not None else np.zeros(len(sp), bool)
-        if np.any(ok):
-            vw[ok], vu[ok] = self._exact_modal_batch(g[ok], a1[ok], a2[ok], taus[ok])
-        for i in np.flatnonzero(~ok):  # rare: the robust path, one speed at a time
-            vw[i], vu[i] = self._exact_gramian(float(sp[i]), spec, taus[i])
-        for v in (vw, vu):
-            if not np.all(np.isfinite(v)) or np.any(v <= 0):
-                raise UnstableSystemError(f"method 'exact' gave non-physical variances {v}")
+        if ok.all():  # the usual case: no masks, no copies
+            vw, vu = self._exact_modal_batch(g, a1, a2, taus)
+        else:
+            npt = self.Ca.shape[0]
+            vw = np.empty((len(sp), npt))
+            vu = np.empty((len(sp), npt))
+            if np.any(ok):
+                vw[ok], vu[ok] = self._exact_modal_batch(g[ok], a1[ok], a2[ok], taus[ok])
+            for i in np.flatnonzero(~ok):  # rare: the robust path, one speed at a time
+                vw[i], vu[i] = self._exact_gramian(float(sp[i]), spec, taus[i])
+        if not (np.isfinite(vw).all() and np.isfinite(vu).all()
+                and (vw > 0).all() and (vu > 0).all()):
+            raise UnstableSystemError(
+                f"method 'exact' gave non-physical variances {vw.tolist()}, {vu.tolist()}")
         return vw, vu
 
     # -- Padé chain ------------------------------------------------------------------------------

@@ -24,6 +24,7 @@ stable systems whose Gramian has slightly negative eigenvalues (see the project'
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import scipy.linalg as sla
@@ -178,15 +179,21 @@ class ShapedPaths:
         ``F_j(s) = d_j + sum_m R_jm / (s - p_m)`` per output.
     direct : ndarray (nout, npaths)
         Feed-through ``d_j``.
-    q_pairs : ndarray (nout, npaths, npaths, npoles)
-        ``Q_jlm = R_lm F_j(-p_m)``: the cross-correlation weights of path ``l`` seen by
-        path ``j`` at pole ``m`` (the filter enters only as a factor per pole).
+    later, earlier : ndarray (nterms,)
+        Path indices of the cross-correlation terms: every pair ``(a, b)``, ``a < b``,
+        in both orders, then the diagonal ``(j, j)``.
+    q_terms : ndarray (nout, nterms, npoles)
+        ``Q_jlm = F_j(-p_m) R_lm`` for ``j = later``, ``l = earlier``: the weight of pole
+        ``m`` of path ``l`` in its correlation with path ``j`` (the shaping filter enters
+        only as a factor per pole).
     """
 
     poles: np.ndarray
     residues: np.ndarray
     direct: np.ndarray
-    q_pairs: np.ndarray
+    later: np.ndarray
+    earlier: np.ndarray
+    q_terms: np.ndarray
 
 
 def shaped_paths(
@@ -200,7 +207,7 @@ def shaped_paths(
     poles : ndarray (npoles,)
         Simple, stable poles of the delay-free paths.
     residues : ndarray (nout, npaths, npoles)
-        Residues ``R_jm`` per output.
+        Residues ``R_jm`` per output (zero where a path lacks a pole).
     direct : ndarray (nout, npaths)
         Feed-through ``d_j`` of each path (zero for a strictly proper path).
     mirror : ndarray (nout, npaths, npoles), optional
@@ -217,10 +224,22 @@ def shaped_paths(
     if mirror is None:
         mirror = d[..., None] + np.einsum("ojk,km->ojm", r, 1.0 / (-p[None, :] - p[:, None]))
     m = np.asarray(mirror, dtype=complex)
-    q = m[:, :, None, :] * r[:, None, :, :]  # (out, j, l, m) = F_j(-p_m) R_lm
-    for a in (p, r, d, q):
-        a.flags.writeable = False
-    return ShapedPaths(p, r, d, q)
+    later, earlier = _terms(r.shape[1])
+    q = m[:, later, :] * r[:, earlier, :]
+    for x in (p, r, d, q):
+        x.flags.writeable = False
+    return ShapedPaths(p, r, d, later, earlier, q)
+
+
+@lru_cache(maxsize=16)
+def _terms(nj: int) -> tuple[np.ndarray, np.ndarray]:
+    iu, ju = np.triu_indices(nj, 1)
+    jj = np.arange(nj)
+    later = np.concatenate([iu, ju, jj])
+    earlier = np.concatenate([ju, iu, jj])
+    later.flags.writeable = False
+    earlier.flags.writeable = False
+    return later, earlier
 
 
 def shaped_delayed_variances(
@@ -249,41 +268,56 @@ def shaped_delayed_variances(
     -------
     ndarray (nbatch, nout)
         Variances.
+
+    Examples
+    --------
+    One first-order path ``F = 1/(s+1)`` and no delay: the variance of
+    ``g / ((s+1)(s+2)(s+3))`` is ``g^2/120``.
+
+    >>> import numpy as np
+    >>> P = shaped_paths(np.array([-1.0]), np.ones((1, 1, 1)), np.zeros((1, 1)))
+    >>> v = shaped_delayed_variances(P, [1.0], [2.0], [3.0], np.zeros((1, 1)))
+    >>> round(float(v[0, 0]) * 120, 12)
+    1.0
     """
-    p, R, d, Q = paths.poles, paths.residues, paths.direct, paths.q_pairs
-    nout, nj, K = R.shape
+    p, R, d, Q = paths.poles, paths.residues, paths.direct, paths.q_terms
+    later, earlier = paths.later, paths.earlier
+    nj = R.shape[1]
     g = np.asarray(gain, dtype=float).reshape(-1)
     a1 = np.asarray(a1, dtype=float).reshape(-1)
     a2 = np.asarray(a2, dtype=float).reshape(-1)
     taus = np.asarray(taus, dtype=float).reshape(len(g), nj)
-    iu, ju = np.triu_indices(nj, 1)
-    dt = taus[:, iu] - taus[:, ju]  # (b, pair): tau_a - tau_b for the pair (a, b)
-    adt = np.abs(dt)
-    # Phi_ab(dt) counts twice when a is the later path, Phi_ba(-dt) when b is; equal
-    # delays count both orders once.
-    w_ab = np.where(dt > 0, 2.0, np.where(dt == 0, 1.0, 0.0))
-    w_ba = 2.0 - w_ab
-    # -- the paths' own poles -----------------------------------------------------------
+    npair = (len(later) - nj) // 2
+    nb, nout = len(g), Q.shape[0]
+    dt = taus[:, later] - taus[:, earlier]  # (b, term)
+    # Phi_jl(dt) counts twice when j is the later path, never when it is the earlier
+    # one; equal delays count both orders once; the diagonal once.
+    w = np.where(dt > 0, 2.0, np.where(dt == 0, 1.0, 0.0))
+    w[:, 2 * npair:] = 1.0
+    adt = np.abs(dt[:, :npair])
+    # -- the paths' own poles: E[b, pair, m] = exp(p_m |dt|) ------------------------------
     p2 = p * p
-    c = (g * g)[:, None] / ((a1 * a1)[:, None] - p2[None, :]) / ((a2 * a2)[:, None] - p2[None, :])
-    E = np.exp(adt[:, :, None] * p[None, None, :]) * c[:, None, :]  # (b, pair, m)
-    # einsum, not matmul: these products are small, and a threaded BLAS call on a busy
+    c = (g * g)[:, None] / (((a1 * a1)[:, None] - p2) * ((a2 * a2)[:, None] - p2))  # (b, m)
+    E = np.exp(adt[:, :, None] * p)
+    E = np.concatenate([E, E, np.ones((len(g), nj, len(p)))], axis=1)
+    E *= w[:, :, None]
+    E *= c[:, None, :]
+    # einsum, not matmul: the products are small, and a threaded BLAS call on a busy
     # machine costs far more than the arithmetic.
-    fixed = (np.einsum("bpm,opm->bo", E * w_ab[:, :, None], Q[:, iu, ju, :])
-             + np.einsum("bpm,opm->bo", E * w_ba[:, :, None], Q[:, ju, iu, :])
-             + np.einsum("bm,om->bo", c, np.einsum("ojjm->om", Q))).real
-    # -- the filter's poles -a1, -a2 ----------------------------------------------------
+    total = np.einsum("bk,ok->bo", E.reshape(nb, -1), Q.reshape(nout, -1)).real
+    # -- the filter's poles -a1, -a2: F_l(-a) of the earlier path, F_j(+a) of the later --
     s = np.stack([-a1, -a2, a1, a2], axis=1)  # (b, 4)
-    inv = 1.0 / (s[:, :, None] - p[None, None, :])  # (b, 4, m)
-    F = np.einsum("bqm,ojm->bqoj", inv, R).real + d[None, None]
-    total = fixed
-    rho = (g / (a2 - a1), g / (a1 - a2))  # residues of W at -a1, -a2
-    w_mirror = (g / (2 * a1 * (a1 + a2)), g / (2 * a2 * (a1 + a2)))  # W(a1), W(a2)
-    for i, a in enumerate((a1, a2)):
-        Fq, Fm = F[:, i], F[:, i + 2]  # F_l(-a) of the earlier path, F_j(+a) of the later
-        e = np.exp(-a[:, None] * adt)  # (b, pair)
-        cross = (np.einsum("bp,bop->bo", w_ab * e, Fm[:, :, iu] * Fq[:, :, ju])
-                 + np.einsum("bp,bop->bo", w_ba * e, Fm[:, :, ju] * Fq[:, :, iu]))
-        diag = np.einsum("boj,boj->bo", Fm, Fq)
-        total = total + (rho[i] * w_mirror[i])[:, None] * (diag + cross)
+    F = np.einsum("xm,ym->xy", (1.0 / (s[:, :, None] - p)).reshape(4 * nb, -1),
+                  R.reshape(-1, R.shape[2])).real.reshape(nb, 4, *d.shape) + d
+    aa = np.stack([a1, a2], axis=1)  # (b, 2)
+    e = np.exp(-aa[:, :, None] * np.concatenate([adt, adt, np.zeros((len(g), nj))], axis=1)
+               [:, None, :])  # (b, 2, term)
+    # residue of W at -a times W(+a)
+    coef = np.stack([g / (a2 - a1) * g / (2 * a1 * (a1 + a2)),
+                     g / (a1 - a2) * g / (2 * a2 * (a1 + a2))], axis=1)
+    prod = F[:, 2:, :, :][..., later] * F[:, :2, :, :][..., earlier]  # (b, 2, o, term)
+    e *= w[:, None, :]
+    e *= coef[:, :, None]
+    total = total + np.einsum("bik,bok->bo", e.reshape(nb, 1, -1),
+                              prod.transpose(0, 2, 1, 3).reshape(nb, nout, -1))
     return total

@@ -8,6 +8,8 @@ wheelset inputs and three carbody reference points (model-spec sections 1-3, 6).
 from __future__ import annotations
 
 import math
+from functools import lru_cache
+from types import MappingProxyType
 
 import control as ct
 
@@ -53,11 +55,36 @@ def reference_description(
     VehicleDescription
     """
     p = params or VehicleParameters()
+    coords, fixed, points, st = _fixed_parts(p)
+    elements: list[Element] = list(fixed)
+    wheelsets = ("w1", "w2", "w3", "w4")
+    # Anti-yaw dampers: delta = sin(a) (w(xi_a) - zbi) + sg h cos(a) w'(xi_a).
+    if anti_yaw is not None:
+        sa, ca = math.sin(alpha), math.cos(alpha)
+        for name, bogie, side, sg in ANTI_YAW_LAYOUT:
+            bogie_sign = 1.0 if bogie == 1 else -1.0
+            xi_a = bogie_sign * (p.ac + side * p.b)
+            lever = sg * p.h * ca
+            X, dX = st[xi_a]
+            elements.append(Element(
+                name,
+                {"zc": sa, "thc": xi_a * sa + lever, "Tc": X * sa + lever * dX,
+                 f"zb{bogie}": -sa},
+                {}, anti_yaw, "anti_yaw"))
+    return VehicleDescription(coords, tuple(elements), wheelsets, points)
+
+
+@lru_cache(maxsize=64)
+def _fixed_parts(p: VehicleParameters):
+    """Coordinates, primary and secondary elements, output points and the mode at the
+    bracket stations: everything but the anti-yaw dampers (cached per parameter set,
+    read-only, since sweeps rebuild the description for every damper)."""
     mode = bending_mode(p)
     mm = p.mm if p.mm is not None else mode.modal_mass
     km = p.km if p.km is not None else mode.modal_stiffness
     X = lambda xi: float(mode.shape(xi))  # noqa: E731
     dX = lambda xi: float(mode.slope(xi))  # noqa: E731
+    ro = MappingProxyType
 
     coords = (
         Coordinate("zc", p.mc, body="carbody", description="carbody bounce (m)"),
@@ -68,7 +95,6 @@ def reference_description(
         Coordinate("zb2", p.mb, body="bogie2", description="rear bogie bounce (m)"),
         Coordinate("thb2", p.Jb, body="bogie2", description="rear bogie pitch (rad)"),
     )
-    wheelsets = ("w1", "w2", "w3", "w4")
     primary_law = KelvinVoigt(k=p.k_primary, c=p.c_primary)
     secondary_law = KelvinVoigt(k=p.k_secondary, c=p.c_secondary)
 
@@ -76,30 +102,22 @@ def reference_description(
     # Primary: wheelset j on bogie i at local offset +-ab.
     for j, (bogie, offset) in enumerate([(1, +p.ab), (1, -p.ab), (2, +p.ab), (2, -p.ab)], 1):
         elements.append(Element(
-            f"primary_w{j}", {f"zb{bogie}": 1.0, f"thb{bogie}": offset}, {f"w{j}": 1.0},
+            f"primary_w{j}", ro({f"zb{bogie}": 1.0, f"thb{bogie}": offset}), ro({f"w{j}": 1.0}),
             primary_law, "primary"))
     # Secondary: bogie i at xi_i = +-ac; delta = zbi - w(xi_i).
     for bogie, xi in [(1, +p.ac), (2, -p.ac)]:
         elements.append(Element(
             f"secondary_b{bogie}",
-            {f"zb{bogie}": 1.0, "zc": -1.0, "thc": -xi, "Tc": -X(xi)}, {},
+            ro({f"zb{bogie}": 1.0, "zc": -1.0, "thc": -xi, "Tc": -X(xi)}), ro({}),
             secondary_law, "secondary"))
-    # Anti-yaw dampers: delta = sin(a) (w(xi_a) - zbi) + sg h cos(a) w'(xi_a).
-    if anti_yaw is not None:
-        sa, ca = math.sin(alpha), math.cos(alpha)
-        for name, bogie, side, sg in ANTI_YAW_LAYOUT:
-            bogie_sign = 1.0 if bogie == 1 else -1.0
-            xi_a = bogie_sign * (p.ac + side * p.b)
-            lever = sg * p.h * ca
-            elements.append(Element(
-                name,
-                {"zc": sa, "thc": xi_a * sa + lever, "Tc": X(xi_a) * sa + lever * dX(xi_a),
-                 f"zb{bogie}": -sa},
-                {}, anti_yaw, "anti_yaw"))
-
     points = tuple(
-        OutputPoint(name, {"zc": 1.0, "thc": xi, "Tc": X(xi)}, xi,
+        OutputPoint(name, ro({"zc": 1.0, "thc": xi, "Tc": X(xi)}), xi,
                     f"carbody {alias} (xi={xi:+g} m)")
         for name, alias, xi in [("C", "center", 0.0), ("B1", "front", p.ac), ("B2", "rear", -p.ac)]
     )
-    return VehicleDescription(coords, tuple(elements), wheelsets, points)
+    # the bracket stations of the anti-yaw dampers (same arithmetic as the caller's)
+    st = {}
+    for _, bogie, side, _ in ANTI_YAW_LAYOUT:
+        xi_a = (1.0 if bogie == 1 else -1.0) * (p.ac + side * p.b)
+        st[xi_a] = (X(xi_a), dX(xi_a))
+    return coords, tuple(elements), points, MappingProxyType(st)

@@ -4,19 +4,25 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import control as ct
 
 from ._validation import in_range, nonnegative
 from .assembly import StateSpaceMatrices, assemble, build_interconnect, to_statespace
-from .dampers import DamperModel, Maxwell, law_statespace
-from .dampers._base import warn_if_not_passive
+from .dampers import DamperModel, Maxwell
+from .dampers._base import law_matrices, warn_if_not_passive
 from .elements import VehicleDescription
 from .layout import reference_description
 from .parameters import VehicleParameters
 
 __all__ = ["Vehicle", "vehicle_system"]
+
+
+@lru_cache(maxsize=1)
+def _table2() -> VehicleParameters:
+    # Table 2 is immutable (frozen): validate it once, not for every vehicle of a sweep
+    return VehicleParameters()
 
 
 @dataclass(frozen=True, eq=False)
@@ -43,7 +49,7 @@ class Vehicle:
     (18, ['z_w1', 'z_w2'], ['a_C', 'a_B1', 'a_B2'])
     """
 
-    params: VehicleParameters = field(default_factory=VehicleParameters)
+    params: VehicleParameters = field(default_factory=_table2)
     damper: DamperModel | ct.StateSpace | None = field(default_factory=lambda: Maxwell(1e7, 5e5))
     alpha: float = math.radians(10.0)
 
@@ -54,7 +60,7 @@ class Vehicle:
         object.__setattr__(self, "alpha", in_range(
             "alpha", self.alpha, 0.0, math.pi / 2, "rad"))
         if self.damper is not None:
-            law_statespace(self.damper, what="damper")  # signals and stability, fail early
+            law_matrices(self.damper, what="damper")  # signals and stability, fail early
             warn_if_not_passive(self.damper)
 
     @classmethod
@@ -83,7 +89,7 @@ class Vehicle:
         alpha_deg = in_range("alpha_deg", alpha_deg, 0.0, 90.0, "deg")
         damper = Maxwell(k=nonnegative("k", k, "N/m"), c=nonnegative("c", c, "N s/m")) \
             if anti_yaw else None
-        return cls(params or VehicleParameters(), damper, math.radians(alpha_deg))
+        return cls(params or _table2(), damper, math.radians(alpha_deg))
 
     @property
     def has_anti_yaw(self) -> bool:

@@ -20,9 +20,12 @@ Anything that follows this convention can be the anti-yaw damper: a
 from __future__ import annotations
 
 import abc
+import math
 import warnings
-from dataclasses import asdict, dataclass
-from typing import Any, ClassVar
+from contextvars import ContextVar
+from dataclasses import asdict, dataclass, fields
+from functools import lru_cache
+from typing import Any, ClassVar, NamedTuple
 
 import control as ct
 import numpy as np
@@ -34,6 +37,8 @@ __all__ = [
     "LAW_OUTPUTS",
     "DamperModel",
     "law_statespace",
+    "LawMatrices",
+    "law_matrices",
     "law_dynamic_stiffness",
     "PassivityWarning",
     "warn_if_not_passive",
@@ -63,6 +68,12 @@ class DamperModel(abc.ABC):
     kind: ClassVar[str] = ""
     """Short registry name, e.g. ``"maxwell"`` (used by the CLI and JSON files)."""
 
+    passive_by_construction: ClassVar[bool] = False
+    """``True`` on a class whose laws are networks of springs, dampers and inerters with
+    non-negative parameters, hence passive for every valid parameter set: the numerical
+    passivity check is then skipped. Not inherited: a subclass that overrides the law
+    must declare it again (see :func:`warn_if_not_passive`)."""
+
     @abc.abstractmethod
     def statespace(self) -> ct.StateSpace:
         """The law as a StateSpace with inputs ``delta, delta_dot`` and output ``F``."""
@@ -85,7 +96,22 @@ class DamperModel(abc.ABC):
         return f"**{type(self).__name__}**\n\n| parameter | value |\n|---|---|\n{rows}\n"
 
 
+# Inside law_matrices only (a context-local, scoped flag): _named hands back the plain
+# matrices instead of building a control.StateSpace, which costs ~0.1 ms per law.
+_MATRICES_ONLY: ContextVar[bool] = ContextVar("ayd_ss_law_matrices_only", default=False)
+
+
+class _RawLaw(NamedTuple):
+    A: Any
+    B: Any
+    C: Any
+    D: Any
+    states: tuple[str, ...]
+
+
 def _named(A, B, C, D, states: list[str]) -> ct.StateSpace:
+    if _MATRICES_ONLY.get():
+        return _RawLaw(A, B, C, D, tuple(states))  # type: ignore[return-value]
     # dt=0 explicitly: python-control leaves a stateless system at dt=None (either time base).
     return ct.ss(A, B, C, D, inputs=list(LAW_INPUTS), outputs=list(LAW_OUTPUTS), states=states,
                  dt=0)
@@ -138,6 +164,110 @@ def law_statespace(law: DamperModel | ct.StateSpace, *, what: str = "damper") ->
     return sys
 
 
+class LawMatrices(NamedTuple):
+    """Validated numpy matrices of a constitutive law (read-only), see :func:`law_matrices`."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    state_labels: tuple[str, ...]
+
+    @property
+    def nstates(self) -> int:
+        return self.A.shape[0]
+
+
+def _matrices_of(sys: ct.StateSpace) -> LawMatrices:
+    # law_statespace refused non-zero imaginary parts; .real drops a zero one silently
+    mats = [np.array(np.asarray(m).real, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D)]
+    for m in mats:
+        m.flags.writeable = False
+    return LawMatrices(*mats, tuple(sys.state_labels))
+
+
+def _raw_matrices(law: DamperModel) -> LawMatrices | None:
+    """The law's matrices without a StateSpace, or None (then take the full route)."""
+    token = _MATRICES_ONLY.set(True)
+    try:
+        raw = law.statespace()
+    except Exception:  # noqa: BLE001 - e.g. a law built from other laws' StateSpaces
+        return None
+    finally:
+        _MATRICES_ONLY.reset(token)
+    if not isinstance(raw, _RawLaw):
+        return None
+    try:
+        mats = [np.atleast_2d(np.asarray(m)) for m in raw[:4]]
+    except Exception:  # noqa: BLE001
+        return None
+    n = len(raw.states)
+    if n == 0:
+        mats[:3] = [np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((1, 0))]
+    A, B, C, D = mats
+    # what ct.ss and law_statespace would refuse: let them raise their own errors
+    if (A.shape != (n, n) or B.shape != (n, 2) or C.shape != (1, n) or D.shape != (1, 2)
+            or any(m.dtype.kind not in "biuf" for m in mats)):
+        return None
+    out = [m.astype(float) for m in mats]
+    # one reduction: any inf or nan makes the sum non-finite (so does overflow: full route)
+    if not math.isfinite(sum(float(m.sum()) for m in out)):
+        return None
+    if n == 1:
+        if not out[0][0, 0] < 0:
+            return None
+    elif n:
+        a = out[0]
+        tri = not np.any(np.tril(a, -1)) or not np.any(np.triu(a, 1))
+        try:  # raises: the full route then names the element
+            check_stable(a, "damper", eigenvalues=np.diag(a) if tri else None)
+        except ValueError:
+            return None
+    for m in out:
+        m.flags.writeable = False
+    return LawMatrices(*out, raw.states)
+
+
+@lru_cache(maxsize=512)
+def _cached_matrices(law: DamperModel) -> LawMatrices:
+    fast = _raw_matrices(law)
+    return fast if fast is not None else _matrices_of(law_statespace(law))
+
+
+def law_matrices(law: DamperModel | ct.StateSpace, *, what: str = "damper") -> LawMatrices:
+    """Validate a constitutive law and return its matrices (the fast path of assembly).
+
+    Same checks and errors as :func:`law_statespace`. For a (hashable, frozen)
+    :class:`DamperModel` the result is cached per parameter set, so a sweep builds each
+    law's StateSpace once; a raw StateSpace (mutable) is validated every time.
+
+    Parameters
+    ----------
+    law : DamperModel or control.StateSpace
+    what : str
+        Name used in error messages.
+
+    Returns
+    -------
+    LawMatrices
+        ``A, B, C, D`` (read-only float arrays) and the state labels.
+
+    Examples
+    --------
+    >>> from ayd_ss.dampers import Maxwell
+    >>> from ayd_ss.dampers._base import law_matrices
+    >>> m = law_matrices(Maxwell(k=1e7, c=5e5))
+    >>> m.nstates, m.state_labels, float(m.D[0, 0])
+    (1, ('e',), 10000000.0)
+    """
+    if isinstance(law, DamperModel):
+        try:
+            return _cached_matrices(law)
+        except Exception:  # noqa: BLE001 - unhashable, or invalid: redo it uncached below
+            pass  # so that the error names ``what`` exactly as law_statespace does
+    return _matrices_of(law_statespace(law, what=what))
+
+
 def law_dynamic_stiffness(
     law: DamperModel | ct.StateSpace, omega: np.ndarray | float
 ) -> np.ndarray:
@@ -164,13 +294,48 @@ def law_dynamic_stiffness(
 
 
 def warn_if_not_passive(law: DamperModel | ct.StateSpace, what: str = "damper") -> None:
-    """Warn with :class:`PassivityWarning` if the law is not passive."""
-    from .passivity import is_passive  # local: passivity imports this module
+    """Warn with :class:`PassivityWarning` if the law is not passive.
 
-    if not is_passive(law):
+    Library models whose class declares :attr:`DamperModel.passive_by_construction` and
+    whose numeric parameters are all non-negative are passive without a check; any other
+    law gets the exact check of :func:`ayd_ss.dampers.is_passive` (cached per parameter
+    set for hashable models).
+    """
+    if _passive_by_construction(law):
+        return
+    if not _is_passive(law):
         warnings.warn(
             f"{what} is not passive (negative loss stiffness Im Z(j omega) at some frequency, "
             "or negative static stiffness): it can inject energy into the vehicle",
             PassivityWarning,
             stacklevel=3,
         )
+
+
+def _passive_by_construction(law) -> bool:
+    if not isinstance(law, DamperModel) or not type(law).__dict__.get(
+            "passive_by_construction", False):
+        return False
+    values = []
+    for f in fields(law):
+        v = getattr(law, f.name)
+        values.extend(v if isinstance(v, (list, tuple)) else [v])
+    return all(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0 for v in values)
+
+
+@lru_cache(maxsize=512)
+def _cached_is_passive(law: DamperModel) -> bool:
+    from .passivity import is_passive  # local: passivity imports this module
+
+    return is_passive(law)
+
+
+def _is_passive(law) -> bool:
+    if isinstance(law, DamperModel):
+        try:
+            return _cached_is_passive(law)
+        except TypeError:
+            pass
+    from .passivity import is_passive
+
+    return is_passive(law)

@@ -42,6 +42,7 @@ class MaxwellBushing(DamperModel):
     k_s: float
     k_p: float = 0.0
     kind: ClassVar[str] = "maxwell_bushing"
+    passive_by_construction: ClassVar[bool] = True  # springs, dampers, inerters >= 0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "k", positive("k", self.k, "N/m"))

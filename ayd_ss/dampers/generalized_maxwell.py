@@ -48,6 +48,7 @@ class GeneralizedMaxwell(DamperModel):
     k: tuple[float, ...]
     c: tuple[float, ...]
     kind: ClassVar[str] = "generalized_maxwell"
+    passive_by_construction: ClassVar[bool] = True  # springs, dampers, inerters >= 0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "k0", nonnegative("k0", self.k0, "N/m"))

@@ -44,6 +44,7 @@ class InerterSpringDamper(DamperModel):
     b: float
     c: float
     kind: ClassVar[str] = "inerter_spring_damper"
+    passive_by_construction: ClassVar[bool] = True  # springs, dampers, inerters >= 0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "k", positive("k", self.k, "N/m"))

@@ -31,6 +31,7 @@ class KelvinVoigt(DamperModel):
     k: float
     c: float
     kind: ClassVar[str] = "kelvin_voigt"
+    passive_by_construction: ClassVar[bool] = True  # springs, dampers, inerters >= 0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "k", nonnegative("k", self.k, "N/m"))

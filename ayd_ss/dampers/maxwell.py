@@ -32,6 +32,7 @@ class Maxwell(DamperModel):
     k: float
     c: float
     kind: ClassVar[str] = "maxwell"
+    passive_by_construction: ClassVar[bool] = True  # springs, dampers, inerters >= 0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "k", positive("k", self.k, "N/m"))

@@ -39,6 +39,7 @@ class Zener(DamperModel):
     k: float
     c: float
     kind: ClassVar[str] = "zener"
+    passive_by_construction: ClassVar[bool] = True  # springs, dampers, inerters >= 0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "k0", nonnegative("k0", self.k0, "N/m"))
