@@ -1,10 +1,12 @@
 """Execute every tutorial notebook in ``notebooks/`` and check what the issue asks of it.
 
 Each notebook runs in a fresh ``python3`` kernel (nbclient), with the working directory
-``notebooks/``, ``MPLBACKEND=Agg`` (no display needed) and single-threaded BLAS. Around the notebook's own cells
-the test adds
+``notebooks/``, ``MPLBACKEND=Agg`` (no display needed) and single-threaded BLAS. Around
+the notebook's own cells the test adds
 
-* a first cell that turns every warning into an error, so a notebook that warns fails;
+* a first cell that shows every warning (``simplefilter("always")``); a warning goes to
+  the cell's stderr, and any stderr output fails the test. (Turning warnings into errors
+  would hide those that a library catches, e.g. tqdm's notebook fallback.)
 * a last cell that draws every open figure (matplotlib reports bad mathtext only when it
   draws) and checks that each axes holding data has x and y labels with units in
   parentheses (an axis shared with a labelled one counts as labelled).
@@ -37,8 +39,15 @@ _ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
 PRELUDE = """\
 import warnings
-warnings.simplefilter("error")
+warnings.simplefilter("always")
 """
+
+# Known stderr noise that is not the notebook's: (substring, why). Keep this list short.
+KNOWN_STDERR = (
+    # ayd_ss.sweep imports tqdm.auto even with progress=False; without ipywidgets tqdm warns
+    # once in a kernel. Remove when sweep imports tqdm only when a bar is shown.
+    ("TqdmWarning: IProgress not found", "tqdm.auto in ayd_ss.sweep"),
+)
 
 CHECK_FIGURES = r"""
 import re as _re
@@ -97,28 +106,59 @@ def test_committed_without_outputs(path):
     assert any(c.cell_type == "markdown" for c in nb.cells)
 
 
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
-def test_notebook_executes(path, monkeypatch):
+def _kernel_env(monkeypatch) -> None:
     monkeypatch.setenv("MPLBACKEND", "Agg")  # inherited by the kernel
     # Single-threaded BLAS: on this shared 2-core machine OpenBLAS threads oversubscribe the
     # cores and made the Padé cells ~30x slower (19.5 s against 0.6 s for 48 Lyapunov solves).
     for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         monkeypatch.setenv(var, "1")
-    nb = _load(path)
-    n_own = len(nb.cells)
+
+
+def _execute(nb, *, allow_errors: bool = False) -> float:
+    """Run ``nb`` in place with the prelude and the figure check around it; seconds taken."""
     nb.cells.insert(0, nbformat.v4.new_code_cell(PRELUDE))
     nb.cells.append(nbformat.v4.new_code_cell(CHECK_FIGURES))
-    client = NotebookClient(nb, timeout=120, kernel_name="python3",
+    client = NotebookClient(nb, timeout=120, kernel_name="python3", allow_errors=allow_errors,
                             resources={"metadata": {"path": str(NB_DIR)}})
     t0 = time.perf_counter()
+    client.execute()
+    return time.perf_counter() - t0
+
+
+def _stderr(nb) -> str:
+    """Everything the cells wrote to stderr, less the known noise of KNOWN_STDERR."""
+    text = "".join(o.get("text", "") for c in nb.cells for o in c.get("outputs", [])
+                   if o.get("output_type") == "stream" and o.get("name") == "stderr")
+    for key, _ in KNOWN_STDERR:  # the warning line and the source line printed after it
+        text = re.sub(rf"[^\n]*{re.escape(key)}[^\n]*\n(?:  [^\n]*\n)?", "", text)
+    return text.strip()
+
+
+def test_harness_catches_warnings_and_unlabelled_axes(monkeypatch):
+    # The checks above must be able to fail: a warning and an axis without units.
+    _kernel_env(monkeypatch)
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
+        "import warnings\nimport matplotlib.pyplot as plt\n"
+        "warnings.warn('deliberate warning')\n"
+        "fig, ax = plt.subplots()\nax.plot([0, 1], [0, 1])\nax.set_xlabel('time')\n"
+        "ax.set_ylabel('speed (m/s)')")])
+    _execute(nb, allow_errors=True)
+    assert "deliberate warning" in _stderr(nb)
+    errors = [o for o in nb.cells[-1].outputs if o.get("output_type") == "error"]
+    assert errors and "x label 'time' has no unit" in errors[0]["evalue"]
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
+def test_notebook_executes(path, monkeypatch):
+    _kernel_env(monkeypatch)
+    nb = _load(path)
+    n_own = len(nb.cells)
     try:
-        client.execute()
+        elapsed = _execute(nb)
     except CellExecutionError as exc:
         tail = _ANSI.sub("", str(exc))[-2500:]
         pytest.fail(f"{path.name}: {exc.ename}: {exc.evalue}\n...{tail}", pytrace=False)
-    elapsed = time.perf_counter() - t0
     print(f"{path.name}: {n_own} cells executed in {elapsed:.1f} s")
-    streams = [o for c in nb.cells for o in c.get("outputs", [])
-               if o.get("output_type") == "stream" and o.get("name") == "stderr"]
-    assert not streams, f"{path.name} wrote to stderr: {streams[0].get('text', '')[:300]}"
+    stderr = _stderr(nb)
+    assert not stderr, f"{path.name} wrote to stderr (a warning?): {stderr[:400]}"
     assert elapsed < TIME_LIMIT_S, f"{path.name} took {elapsed:.1f} s (limit {TIME_LIMIT_S} s)"
