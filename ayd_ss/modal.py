@@ -75,7 +75,8 @@ class ModalResult:
             f"<tr><td>{n}</td><td>{m.frequency_hz:.3f}</td><td>{m.natural_frequency_hz:.3f}"
             f"</td><td>{m.damping_ratio:.4f}</td><td>{m.eigenvalue.real:.4g}"
             f"{m.eigenvalue.imag:+.4g}j</td></tr>" for n, m in self.modes.items())
-        return ("<table><tr><th>mode</th><th>damped f (Hz)</th><th>natural f (Hz)</th>"
+        return ("<p>Carbody modes (identified by kinetic-energy participation)</p>"
+                "<table><tr><th>mode</th><th>damped f (Hz)</th><th>natural f (Hz)</th>"
                 f"<th>damping ratio</th><th>eigenvalue (rad/s)</th></tr>{rows}</table>"
                 f"<p>{len(self.eigenvalues)} eigenvalues in all.</p>")
 

@@ -255,6 +255,9 @@ class Table3:
                          f"{r.nmv:.3f} | {r.nmv_no_ayd:.3f} | {r.reduction_percent:.1f} % |")
         return "\n".join(lines) + "\n"
 
+    def _repr_markdown_(self) -> str:
+        return self.to_markdown()
+
 
 def table3(
     ks=TABLE3_K,

@@ -597,7 +597,11 @@ def _default_workers(jobs: int | None) -> int:
 
 
 def _execute(job, plan, chunks, todo, done, failed, parts, run_id, executor, jobs, show):
-    from tqdm.auto import tqdm
+    # tqdm.auto warns in Jupyter without ipywidgets even for a disabled bar.
+    if show:
+        from tqdm.auto import tqdm
+    else:
+        from tqdm import tqdm
 
     def finish(i, data):
         if parts is not None:

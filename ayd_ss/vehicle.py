@@ -115,11 +115,14 @@ class Vehicle:
 
     def _repr_html_(self) -> str:
         m = self.matrices
-        damper = "none" if self.damper is None else (
-            type(self.damper).__name__ + (
-                " " + ", ".join(f"{k}={v:.4g}" for k, v in self.damper.parameters().items()
-                                if isinstance(v, float))
-                if isinstance(self.damper, DamperModel) else " (user StateSpace)"))
+        if self.damper is None:
+            damper = "none"
+        elif isinstance(self.damper, DamperModel):
+            damper = type(self.damper).__name__ + " " + ", ".join(
+                f"{k}={_fmt(v)}" for k, v in self.damper.parameters().items())
+        else:
+            damper = (f"user StateSpace, {self.damper.nstates} state(s): "
+                      f"{', '.join(self.damper.state_labels) or '-'}")
         rows = [
             ("anti-yaw damper", damper),
             ("mounting angle", f"{math.degrees(self.alpha):.4g} deg"),
@@ -130,6 +133,12 @@ class Vehicle:
         body = "".join(f"<tr><th style='text-align:left'>{k}</th><td style='text-align:left'>"
                        f"{v}</td></tr>" for k, v in rows)
         return f"<b>Vehicle</b><table>{body}</table>"
+
+
+def _fmt(value) -> str:
+    if isinstance(value, (list, tuple)):
+        return "(" + ", ".join(f"{v:.4g}" for v in value) + ")"
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
 
 
 def vehicle_system(

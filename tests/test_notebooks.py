@@ -43,11 +43,7 @@ warnings.simplefilter("always")
 """
 
 # Known stderr noise that is not the notebook's: (substring, why). Keep this list short.
-KNOWN_STDERR = (
-    # ayd_ss.sweep imports tqdm.auto even with progress=False; without ipywidgets tqdm warns
-    # once in a kernel. Remove when sweep imports tqdm only when a bar is shown.
-    ("TqdmWarning: IProgress not found", "tqdm.auto in ayd_ss.sweep"),
-)
+KNOWN_STDERR: tuple[tuple[str, str], ...] = ()  # (message, why it is tolerated)
 
 CHECK_FIGURES = r"""
 import re as _re
