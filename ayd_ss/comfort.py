@@ -201,6 +201,10 @@ class ComfortModel:
         If the vehicle is not asymptotically stable (no variance exists).
     """
 
+    _POLE_SEP = 1e-3
+    """Relative distance below which two poles are too close for the residue form: its
+    error grows like eps / sep^2 (measured: 1e-12 at 1e-3, 2e-11 at 1e-4, 2e-8 at 1e-5)."""
+
     def __init__(self, vehicle: Vehicle, *, weighting: str = "en12299",
                  cond_limit: float = 1e8) -> None:
         if not isinstance(vehicle, Vehicle):
@@ -242,8 +246,8 @@ class ComfortModel:
         if not np.all(np.isfinite(Vi)) or (
                 np.linalg.norm(V, 1) * np.linalg.norm(Vi, 1) > self.cond_limit):
             return None
-        sep = np.min(np.abs(lam[:, None] - mu[None, :])) / max(np.max(np.abs(lam)), 1.0)
-        if sep < 1e-6:
+        sep = np.abs(lam[:, None] - mu[None, :]) / np.maximum(np.abs(mu), 1.0)
+        if sep.min() < self._POLE_SEP:
             return None
         ct_ = self.Ca @ V  # (npt, n)
         bt = Vi @ self.B  # (n, 2nw)
@@ -270,11 +274,11 @@ class ComfortModel:
 
     # -- exact delays ---------------------------------------------------------------------------
     def _modal_ok(self, a1, a2) -> np.ndarray:
-        """Per speed: the track filter's poles are far enough from the paths' poles."""
+        """Per speed: each track-filter pole is far enough from the paths' poles."""
         poles = self._modal["paths"].poles
         wp = np.stack([a1, a2], axis=-1)  # (b, 2): the poles are -a1, -a2
-        sep = np.abs(poles + wp[:, :, None]).min(axis=(1, 2))
-        return sep >= 1e-6 * np.maximum(a1, 1.0)
+        sep = np.abs(poles + wp[:, :, None]).min(axis=2) / np.maximum(wp, 1.0)
+        return sep.min(axis=1) >= self._POLE_SEP
 
     def _exact_modal_batch(self, g, a1, a2, taus):
         v = shaped_delayed_variances(self._modal["paths"], g, a1, a2, taus)
