@@ -279,7 +279,10 @@ class PadeSettings:
     f_max_hz : float
         Top of the band where the delays must be accurate (Hz). Default 30 Hz: the EN 12299
         weighted carbody acceleration is negligible above a few tens of Hz (Wb falls as 1/f
-        above 16 Hz and the track PSD as omega^-4).
+        above 16 Hz and the track PSD as omega^-4). For the reference vehicle (k = 1e7 N/m,
+        c = 5e5 N s/m, alpha = 10 deg, low-quality track, exact delays) at most 8.1e-5 of the
+        weighted variance at C, B1, B2 lies above 30 Hz (20, 100 and 300 km/h), and the
+        defaults reproduce the exact-delay ``a_w`` to 8e-8 relative at 40, 100, 300 km/h.
     phase_tol : float
         Largest total phase error (rad) of one delay up to ``f_max_hz`` (default 0.01 rad); the
         error falls as ``f^(2n+1)`` below it. In :func:`wheelset_delays` it bounds the error
