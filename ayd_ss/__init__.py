@@ -33,6 +33,11 @@ from .dampers import load_damper_file as load_damper_file
 from .dampers import read_damper_csv as read_damper_csv
 from .dampers import save_damper_file as save_damper_file
 from .delays import PadeSettings as PadeSettings
+from .delays import auto_sections as auto_sections
+from .delays import delay_block as delay_block
+from .delays import phase_error as phase_error
+from .delays import wheelset_delay_matrices as wheelset_delay_matrices
+from .delays import wheelset_delays as wheelset_delays
 from .elements import Coordinate as Coordinate
 from .elements import Element as Element
 from .elements import OutputPoint as OutputPoint
@@ -41,7 +46,14 @@ from .en12299 import comfort_from_acceleration as comfort_from_acceleration
 from .en12299 import continuous_comfort as continuous_comfort
 from .en12299 import standard_nmv as standard_nmv
 from .en12299 import weight_acceleration as weight_acceleration
+from .filters import EN12299_WB as EN12299_WB
+from .filters import ISO8041_WB as ISO8041_WB
+from .filters import WEIGHTINGS as WEIGHTINGS
+from .filters import wa as wa
 from .filters import wab as wab
+from .filters import wab_matrices as wab_matrices
+from .filters import wb as wb
+from .filters import weighting_response as weighting_response
 from .modal import ModalResult as ModalResult
 from .modal import modal_analysis as modal_analysis
 from .optimum import OptimalDamping as OptimalDamping
