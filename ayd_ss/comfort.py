@@ -243,8 +243,8 @@ class ComfortModel:
             Vi = np.linalg.inv(V)
         except np.linalg.LinAlgError:
             return None
-        if not np.all(np.isfinite(Vi)) or (
-                np.linalg.norm(V, 1) * np.linalg.norm(Vi, 1) > self.cond_limit):
+        cond = np.abs(V).sum(axis=0).max() * np.abs(Vi).sum(axis=0).max()  # 1-norm
+        if not cond <= self.cond_limit:  # also refuses nan
             return None
         sep = np.abs(lam[:, None] - mu[None, :]) / np.maximum(np.abs(mu), 1.0)
         if sep.min() < self._POLE_SEP:

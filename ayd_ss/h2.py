@@ -306,10 +306,10 @@ def shaped_delayed_variances(
     # machine costs far more than the arithmetic.
     total = np.einsum("bk,ok->bo", E.reshape(nb, -1), Q.reshape(nout, -1)).real
     # -- the filter's poles -a1, -a2: F_l(-a) of the earlier path, F_j(+a) of the later --
-    s = np.stack([-a1, -a2, a1, a2], axis=1)  # (b, 4)
+    aa = np.stack([a1, a2], axis=1)  # (b, 2)
+    s = np.concatenate([-aa, aa], axis=1)  # (b, 4)
     F = np.einsum("xm,ym->xy", (1.0 / (s[:, :, None] - p)).reshape(4 * nb, -1),
                   R.reshape(-1, R.shape[2])).real.reshape(nb, 4, *d.shape) + d
-    aa = np.stack([a1, a2], axis=1)  # (b, 2)
     e = np.exp(-aa[:, :, None] * np.concatenate([adt, adt, np.zeros((len(g), nj))], axis=1)
                [:, None, :])  # (b, 2, term)
     # residue of W at -a times W(+a)
