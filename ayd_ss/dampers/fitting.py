@@ -154,9 +154,17 @@ def read_damper_csv(path: str | os.PathLike) -> DamperData:
         fh = open(path, newline="", encoding="utf-8-sig")
     except FileNotFoundError:
         raise ValueError(f"damper data file {name!r} does not exist") from None
-    with fh:
-        rows = [(i, r) for i, r in enumerate(csv.reader(fh), 1)
-                if r and any(c.strip() for c in r) and not r[0].lstrip().startswith("#")]
+    except OSError as exc:  # a directory, no permission...
+        raise ValueError(f"damper data file {name!r} cannot be read: {exc.strerror}") from None
+    reader = csv.reader(fh)
+    try:
+        with fh:
+            rows = [(i, r) for i, r in enumerate(reader, 1)
+                    if r and any(c.strip() for c in r) and not r[0].lstrip().startswith("#")]
+    except UnicodeDecodeError:
+        raise ValueError(f"{name}: not UTF-8 text: expected a CSV file") from None
+    except csv.Error as exc:  # e.g. a field longer than the csv module's limit
+        raise ValueError(f"{name}, row {reader.line_num}: malformed CSV ({exc})") from None
     if not rows:
         raise ValueError(f"{name}: no header row: expected columns {FREQ} and either "
                          f"{STORAGE}, {LOSS} or {MAG}, {ANGLE}")
