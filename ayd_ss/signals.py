@@ -163,13 +163,22 @@ def read_acceleration_csv(
         raise ValueError(f"path={str(path)!r} is not allowed: no such file")
     if fs is not None:
         fs = positive("fs", fs, "Hz")
-    with p.open(newline="") as fh:
-        lines = [(i + 1, ln) for i, ln in enumerate(fh) if ln.strip() and
-                 not ln.lstrip().startswith("#")]
+    try:
+        # utf-8-sig: a spreadsheet's byte-order mark must not become part of the first name
+        with p.open(newline="", encoding="utf-8-sig") as fh:
+            lines = [(i + 1, ln) for i, ln in enumerate(fh) if ln.strip() and
+                     not ln.lstrip().startswith("#")]
+    except UnicodeDecodeError:
+        raise ValueError(f"path={str(path)!r} is not allowed: not UTF-8 text") from None
+    except OSError as exc:
+        raise ValueError(f"path={str(path)!r} is not allowed: {exc.strerror}") from None
     if not lines:
         raise ValueError(f"path={str(path)!r} is not allowed: the file has no header row")
     hline, header_text = lines[0]
-    header = [h.strip() for h in next(csv.reader([header_text]))]
+    try:
+        header = [h.strip() for h in next(csv.reader([header_text]))]
+    except csv.Error as exc:  # e.g. a field longer than the csv module's limit
+        raise ValueError(f"line {hline} of {p.name}: malformed CSV ({exc})") from None
     if any(_looks_numeric(h) for h in header):
         raise ValueError(
             f"line {hline} of {p.name} is not a header: expected column names with units, "
@@ -196,7 +205,11 @@ def read_acceleration_csv(
         )
     _check_accel_unit(header[acol])
 
-    rows = list(csv.reader([ln for _, ln in lines[1:]]))
+    reader = csv.reader([ln for _, ln in lines[1:]])
+    try:
+        rows = list(reader)
+    except csv.Error as exc:
+        raise ValueError(f"data row {reader.line_num} of {p.name}: malformed CSV ({exc})") from None
     a = np.empty(len(rows))
     t = np.empty(len(rows)) if tcol is not None else None
     for k, ((lineno, _), row) in enumerate(zip(lines[1:], rows)):
