@@ -46,6 +46,10 @@ FIGURES = {
 }
 """Figure files the report writes, and the paper's figure each reproduces."""
 
+USER_FIGURES = {"fig16_user_damper_nmv.png": "Fig. 16 (user damper)",
+                "fig17_user_damper_psd.png": "Fig. 17 (user damper)"}
+"""Extra figures written when ``build_report(damper=...)`` is given a damper model."""
+
 
 @dataclass(frozen=True)
 class ReportSettings:
@@ -129,6 +133,7 @@ def build_report(
     settings: ReportSettings | None = None,
     jobs: int | None = None,
     progress: bool | None = None,
+    damper=None,
 ) -> ReportResult:
     """Compute the paper's study and write figures, tables and the index to ``out_dir``.
 
@@ -144,6 +149,10 @@ def build_report(
         Worker processes for the sweeps (default all cores; 1: this process only).
     progress : bool, optional
         A progress bar over the steps (default: when stderr is a terminal).
+    damper : DamperModel or control.StateSpace, optional
+        A user damper model: the report then adds Figs 16-17, its NMV_z versus speed and
+        its PSD at 300 km/h (alpha = 10 deg) beside the paper's reference Maxwell damper
+        (k = 1e7 N/m, c = 5e5 N s/m) and the vehicle without anti-yaw dampers.
 
     Returns
     -------
@@ -174,6 +183,11 @@ def build_report(
     show = progress if progress is not None else sys.stderr.isatty()
     steps = ["eigenfrequencies", "PSD sweeps", "Figs 3-5", "Figs 7-9", "Fig 6",
              "speed sweeps", "Figs 10-13, 15", "Table 3", "Fig 14", "index"]
+    if damper is not None:
+        from .dampers import law_statespace
+
+        law_statespace(damper, what="damper")  # fail before any work is done
+        steps.insert(-1, "Figs 16-17 (user damper)")
     bar = tqdm(total=len(steps), desc="report", unit="step", disable=not show, leave=False)
     nworkers = jobs or os.cpu_count() or 1
     pool = cf.ProcessPoolExecutor(max_workers=nworkers) if nworkers > 1 else None
@@ -339,14 +353,61 @@ def build_report(
               "Table 3 optima; dashed: without anti-yaw dampers.")
         step(steps[8])
 
+        if damper is not None:
+            _user_damper_figures(damper, out, st, sw, speeds, freqs, sp, base, ref, wrote,
+                                 step_txt, track_txt)
+            step(steps[-2])
+
         _index(out, res, t3, eig_md, st, quick)
-        step(steps[9])
+        step(steps[-1])
     finally:
         bar.close()
         if pool is not None:
             pool.shutdown(wait=True, cancel_futures=True)
     res.seconds = time.perf_counter() - t0
     return res
+
+
+def _user_damper_figures(damper, out, st, sw, speeds, freqs, sp, base, ref, wrote, step_txt,
+                         track_txt):
+    """Figs 16-17: a user damper model against the paper's reference Maxwell damper."""
+    from . import plots
+    from .cli._common import damper_label
+
+    label = damper_label(damper)
+    user = sweep(speeds, damper=damper, alpha_deg=10.0, track=TRACK, **sw)
+    wrote(save_sweep(user, out / "data" / "nmv_speed_user_damper.nc"))
+    user_psd = sweep([300.0], damper=damper, alpha_deg=10.0, psd_f_hz=freqs, nmv=False,
+                     track=TRACK, **sw)
+    wrote(save_sweep(user_psd, out / "data" / "psd_user_damper.nc"))
+    maxwell = sp.nmv.sel(k=1e7, c=5e5, alpha_deg=10.0)
+    fig, axes = _fig()
+    for ax, point in zip(axes, POINTS):
+        plots.plot_nmv_speed(user.nmv.sel(point=point).isel(alpha_deg=0), ax=ax,
+                             reference=base.sel(point=point), title=plots.POINT_TITLES[point])
+        ax.lines[0].set_label(f"user damper: {label}")
+        ax.plot(maxwell["speed_kmh"], maxwell.sel(point=point), ":", color="0.4",
+                label="Maxwell k = 1e7 N/m, c = 5e5 N s/m")
+        ax.legend(fontsize=7)
+    fig.suptitle(r"NMV$_z$ versus speed with the user damper, $\alpha$ = 10°")
+    _save(fig, out / "fig16_user_damper_nmv.png", st.dpi)
+    wrote(out / "fig16_user_damper_nmv.png",
+          f"NMV_z at C, B1, B2 versus speed ({step_txt}), user anti-yaw damper {label}, "
+          "alpha = 10 deg; dotted: Maxwell k = 1e7 N/m, c = 5e5 N s/m; dashed: without "
+          f"anti-yaw dampers; {track_txt}.")
+    fig, axes = _fig()
+    da = user_psd.psd.isel(speed_kmh=0, alpha_deg=0)
+    for ax, point in zip(axes, POINTS):
+        plots.plot_psd(da.sel(point=point), reference=ref.sel(point=point), ax=ax,
+                       title=plots.POINT_TITLES[point])
+        ax.lines[0].set_label(f"user damper: {label}")
+        ax.legend(fontsize=7)
+    fig.suptitle("PSD of vertical acceleration at 300 km/h with the user damper, "
+                 r"$\alpha$ = 10°")
+    _save(fig, out / "fig17_user_damper_psd.png", st.dpi)
+    wrote(out / "fig17_user_damper_psd.png",
+          f"Acceleration PSD at C, B1, B2, 300 km/h, user anti-yaw damper {label}, "
+          f"alpha = 10 deg; dashed: without anti-yaw dampers; {track_txt}.")
 
 
 def _index(out: Path, res: ReportResult, t3, eig_md: str, st: ReportSettings,
@@ -365,7 +426,8 @@ def _index(out: Path, res: ReportResult, t3, eig_md: str, st: ReportSettings,
           "the sweep data behind the figures are in `data/*.nc` (NetCDF).", "",
           "## Figures", ""]
     body = []
-    for fname, label in FIGURES.items():
+    shown = {**FIGURES, **{f: lab for f, lab in USER_FIGURES.items() if f in res.captions}}
+    for fname, label in shown.items():
         cap = res.captions[fname]
         md += [f"### {label}", "", f"![{label}]({fname})", "", f"*{label}.* {cap}", ""]
         body.append(f"<figure><img src='{fname}' alt='{label}' style='max-width:100%'>"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ._common import CliError
+from ._common import CliError, damper_from_args
 
 HELP = "reproduce the paper: Figs 3-15 (PNG), Table 3 (CSV, Markdown), report.md/.html"
 
@@ -18,7 +18,15 @@ def register(sub) -> None:
     p.add_argument("--jobs", type=int, default=None, metavar="N",
                    help="worker processes (default: all cores; 1 runs in this process)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.set_defaults(func=run)
+    g = p.add_argument_group("user damper (adds Figs 16-17 beside the paper's Maxwell damper)")
+    g.add_argument("--damper", metavar="NAME", default=None,
+                   help="damper model name, e.g. zener, maxwell_bushing, gmaxwell")
+    g.add_argument("--damper-param", nargs="+", action="extend", metavar="KEY=VALUE",
+                   default=None, help="parameters of --damper (SI units)")
+    g.add_argument("--damper-file", metavar="PATH", default=None,
+                   help="a saved damper or fit result (JSON)")
+    # damper_from_args also reads the vehicle options that report does not take
+    p.set_defaults(func=run, no_ayd=False, k=1e7, c=5e5)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -26,9 +34,12 @@ def run(args: argparse.Namespace) -> int:
 
     if args.jobs is not None and args.jobs < 1:
         raise CliError(f"--jobs={args.jobs} is not allowed: expected an integer >= 1")
+    damper = None
+    if args.damper or args.damper_file or args.damper_param:
+        damper = damper_from_args(args)
     try:
         res = build_report(args.out, quick=args.quick, jobs=args.jobs,
-                           progress=False if args.no_progress else None)
+                           progress=False if args.no_progress else None, damper=damper)
     except KeyboardInterrupt:
         sys.stderr.write(f"ayd-ss report: interrupted; the files already written in "
                          f"{args.out} are complete; re-run to finish\n")
