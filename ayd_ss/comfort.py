@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
+import scipy.linalg as sla
 from scipy.stats import norm
 
 from ._validation import ConvergenceError, UnstableSystemError, check_stable, one_of, positive
@@ -177,6 +178,17 @@ def _wab_modal(weighting: str):
     return (Aw, Bw, Cw, Dw), modal
 
 
+def _inverse(V: np.ndarray) -> np.ndarray | None:
+    """``V^-1`` by LAPACK ``getrf``/``getri`` (half the overhead of ``np.linalg.inv`` at this
+    size), or None if ``V`` is exactly singular."""
+    getrf, getri = sla.lapack.get_lapack_funcs(("getrf", "getri"), (V,))
+    lu, piv, info = getrf(V)
+    if info != 0:
+        return None
+    Vi, info = getri(lu, piv)
+    return Vi if info == 0 else None
+
+
 class ComfortModel:
     """The speed-independent part of the comfort chain of one vehicle, factorised once.
 
@@ -237,46 +249,47 @@ class ComfortModel:
         feed-through of the rate inputs (``s V_zd`` would be improper).
         """
         nw = self.nw
-        if np.any(self.Da[:, nw:] != 0):
+        if self.Da[:, nw:].any():
             return None
-        try:
-            Vi = np.linalg.inv(V)
-        except np.linalg.LinAlgError:
+        Vi = _inverse(V)
+        if Vi is None:
             return None
         cond = np.abs(V).sum(axis=0).max() * np.abs(Vi).sum(axis=0).max()  # 1-norm
         if not cond <= self.cond_limit:  # also refuses nan
             return None
-        sep = np.abs(lam[:, None] - mu[None, :]) / np.maximum(np.abs(mu), 1.0)
+        sep = np.abs(lam[:, None] - mu) / np.maximum(np.abs(mu), 1.0)
         if sep.min() < self._POLE_SEP:
             return None
         ct_ = self.Ca @ V  # (npt, n)
         bt = Vi @ self.B  # (n, 2nw)
         # vehicle residues rho[p, j, k] and direct terms d[p, j] of V_z + s V_zd
-        rho = ct_[:, None, :] * (bt[:, :nw].T + lam[:, None].T * bt[:, nw:].T)[None, :, :]
+        rho = ct_[:, None, :] * (bt[:, :nw] + lam[:, None] * bt[:, nw:]).T
         d = (self.Ca @ self.B[:, nw:]) + self.Da[:, :nw]
         poles = np.concatenate([lam, mu])
         # V_j and Wab at the poles and at the mirrored poles, in one evaluation each
+        # (matmul: these products are small and of fixed size, below BLAS threading)
         at = np.concatenate([mu, -poles])
-        v_at = d[:, :, None] + np.einsum("pjk,ks->pjs", rho, 1.0 / (at[None, :] - lam[:, None]))
-        w_at = np.einsum("k,ks->s", rw, 1.0 / (np.concatenate([lam, -poles])[None, :]
-                                               - mu[:, None]))
+        v_at = d[:, :, None] + rho @ (1.0 / (at - lam[:, None]))
+        w_at = rw @ (1.0 / (np.concatenate([lam, -poles]) - mu[:, None]))
         n, nm = len(lam), len(mu)
         v_mu, v_mirror = v_at[:, :, :nm], v_at[:, :, nm:]
         w_lam, w_mirror = w_at[:n], w_at[n:]
         # rows 0..npt-1: weighted Wab (V_z + s V_zd); then unweighted (no residue at mu)
-        res_w = np.concatenate([rho * w_lam, v_mu * rw], axis=-1)
-        res_u = np.concatenate([rho, np.zeros_like(v_mu)], axis=-1)
-        paths = shaped_paths(
-            poles, np.concatenate([res_w, res_u]),
-            np.concatenate([np.zeros_like(d), d]),
-            np.concatenate([v_mirror * w_mirror, v_mirror]))
+        npt = d.shape[0]
+        res = np.zeros((2 * npt, nw, n + nm), dtype=complex)
+        res[:npt, :, :n] = rho * w_lam
+        res[:npt, :, n:] = v_mu * rw
+        res[npt:, :, :n] = rho
+        direct = np.zeros((2 * npt, nw))
+        direct[npt:] = d
+        paths = shaped_paths(poles, res, direct, np.concatenate([v_mirror * w_mirror, v_mirror]))
         return {"paths": paths, "npt": d.shape[0]}
 
     # -- exact delays ---------------------------------------------------------------------------
     def _modal_ok(self, a1, a2) -> np.ndarray:
         """Per speed: each track-filter pole is far enough from the paths' poles."""
         poles = self._modal["paths"].poles
-        wp = np.stack([a1, a2], axis=-1)  # (b, 2): the poles are -a1, -a2
+        wp = np.array([a1, a2]).T  # (b, 2): the poles are -a1, -a2
         sep = np.abs(poles + wp[:, :, None]).min(axis=2) / np.maximum(wp, 1.0)
         return sep.min(axis=1) >= self._POLE_SEP
 
@@ -507,8 +520,7 @@ class ComfortModel:
                 vw[ok], vu[ok] = self._exact_modal_batch(g[ok], a1[ok], a2[ok], taus[ok])
             for i in np.flatnonzero(~ok):  # rare: the robust path, one speed at a time
                 vw[i], vu[i] = self._exact_gramian(float(sp[i]), spec, taus[i])
-        if not (np.isfinite(vw).all() and np.isfinite(vu).all()
-                and (vw > 0).all() and (vu > 0).all()):
+        if not (0 < vw.min() and vw.max() < math.inf and 0 < vu.min() and vu.max() < math.inf):
             raise UnstableSystemError(
                 f"method 'exact' gave non-physical variances {vw.tolist()}, {vu.tolist()}")
         return vw, vu

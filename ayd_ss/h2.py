@@ -225,7 +225,7 @@ def shaped_paths(
         mirror = d[..., None] + np.einsum("ojk,km->ojm", r, 1.0 / (-p[None, :] - p[:, None]))
     m = np.asarray(mirror, dtype=complex)
     later, earlier = _terms(r.shape[1])
-    q = m[:, later, :] * r[:, earlier, :]
+    q = m.take(later, axis=1) * r.take(earlier, axis=1)
     for x in (p, r, d, q):
         x.flags.writeable = False
     return ShapedPaths(p, r, d, later, earlier, q)
@@ -289,35 +289,43 @@ def shaped_delayed_variances(
     taus = np.asarray(taus, dtype=float).reshape(len(g), nj)
     npair = (len(later) - nj) // 2
     nb, nout = len(g), Q.shape[0]
-    dt = taus[:, later] - taus[:, earlier]  # (b, term)
+    dt = taus.take(later, axis=1) - taus.take(earlier, axis=1)  # (b, term)
     # Phi_jl(dt) counts twice when j is the later path, never when it is the earlier
-    # one; equal delays count both orders once; the diagonal once.
-    w = np.where(dt > 0, 2.0, np.where(dt == 0, 1.0, 0.0))
-    w[:, 2 * npair:] = 1.0
+    # one; equal delays (and the diagonal, dt = 0) count once: sign(dt) + 1.
+    w = np.sign(dt) + 1.0
     adt = np.abs(dt[:, :npair])
     # -- the paths' own poles: E[b, pair, m] = exp(p_m |dt|) ------------------------------
     p2 = p * p
     c = (g * g)[:, None] / (((a1 * a1)[:, None] - p2) * ((a2 * a2)[:, None] - p2))  # (b, m)
-    E = np.exp(adt[:, :, None] * p)
-    E = np.concatenate([E, E, np.ones((len(g), nj, len(p)))], axis=1)
+    E = np.ones((nb, len(later), len(p)), dtype=complex)
+    E[:, :npair] = np.exp(adt[:, :, None] * p)
+    E[:, npair:2 * npair] = E[:, :npair]
     E *= w[:, :, None]
     E *= c[:, None, :]
-    # einsum, not matmul: the products are small, and a threaded BLAS call on a busy
-    # machine costs far more than the arithmetic.
-    total = np.einsum("bk,ok->bo", E.reshape(nb, -1), Q.reshape(nout, -1)).real
+    total = _dot(E.reshape(nb, -1), Q.reshape(nout, -1).T).real
     # -- the filter's poles -a1, -a2: F_l(-a) of the earlier path, F_j(+a) of the later --
-    aa = np.stack([a1, a2], axis=1)  # (b, 2)
+    aa = np.array([a1, a2]).T  # (b, 2)
     s = np.concatenate([-aa, aa], axis=1)  # (b, 4)
-    F = np.einsum("xm,ym->xy", (1.0 / (s[:, :, None] - p)).reshape(4 * nb, -1),
-                  R.reshape(-1, R.shape[2])).real.reshape(nb, 4, *d.shape) + d
-    e = np.exp(-aa[:, :, None] * np.concatenate([adt, adt, np.zeros((len(g), nj))], axis=1)
+    F = _dot((1.0 / (s[:, :, None] - p)).reshape(4 * nb, -1),
+             R.reshape(-1, R.shape[2]).T).real.reshape(nb, 4, *d.shape) + d
+    e = np.exp(-aa[:, :, None] * np.concatenate([adt, adt, np.zeros((nb, nj))], axis=1)
                [:, None, :])  # (b, 2, term)
-    # residue of W at -a times W(+a)
-    coef = np.stack([g / (a2 - a1) * g / (2 * a1 * (a1 + a2)),
-                     g / (a1 - a2) * g / (2 * a2 * (a1 + a2))], axis=1)
-    prod = F[:, 2:, :, :][..., later] * F[:, :2, :, :][..., earlier]  # (b, 2, o, term)
+    # residue of W at -a times W(+a): g^2 / ((a_other - a) 2 a (a1 + a2))
+    coef = (g * g)[:, None] / ((aa[:, ::-1] - aa) * 2.0 * aa * (a1 + a2)[:, None])
+    prod = F[:, 2:].take(later, axis=-1) * F[:, :2].take(earlier, axis=-1)  # (b, 2, o, term)
     e *= w[:, None, :]
     e *= coef[:, :, None]
-    total = total + np.einsum("bik,bok->bo", e.reshape(nb, 1, -1),
-                              prod.transpose(0, 2, 1, 3).reshape(nb, nout, -1))
+    # per batch item a (nout, 2 term) @ (2 term,) product (a loop of small BLAS calls)
+    total += (prod.transpose(0, 2, 1, 3).reshape(nb, nout, -1) @ e.reshape(nb, -1, 1))[..., 0]
     return total
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a @ b`` for 2-D arrays, by BLAS only while OpenBLAS keeps it single-threaded.
+
+    Above ~2.6e5 multiply-adds OpenBLAS threads the product, and a threaded call on a
+    busy machine costs far more than the arithmetic; einsum never threads.
+    """
+    if a.shape[0] * a.shape[1] * b.shape[1] <= 200_000:
+        return a @ b
+    return np.einsum("ik,kj->ij", a, b)
