@@ -288,8 +288,10 @@ class PadeSettings:
         error falls as ``f^(2n+1)`` below it. In :func:`wheelset_delays` it bounds the error
         of every wheelset (the links share it in proportion to their delays).
     max_states : int
-        Refuse (``ValueError``) a delay chain with more states than this (default 5000), rather
-        than build an impractically large model at very low speed.
+        Refuse (``ValueError``) a delay chain with more states than this (default 1000), rather
+        than build an impractically large model at very low speed. The Lyapunov solve of the
+        chain grows with the cube of its size: 942 delay states (20 km/h) took 12 s here, 1570
+        (12 km/h) 37 s. Below about 20 km/h use ``method="exact"``, which has no delay states.
 
     Examples
     --------
@@ -301,7 +303,7 @@ class PadeSettings:
     sections: int | None = None
     f_max_hz: float = 30.0
     phase_tol: float = 0.01
-    max_states: int = 5000
+    max_states: int = 1000
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "order", _order(self.order))
@@ -394,7 +396,8 @@ def _links(taus, settings: PadeSettings):
     if n_states > settings.max_states:
         raise ValueError(
             f"max_states={settings.max_states} is not allowed for these delays: {n_states} "
-            "states are needed (raise max_states, lower f_max_hz or loosen phase_tol)"
+            "states are needed (use method='exact', raise max_states, lower f_max_hz or loosen "
+            "phase_tol)"
         )
     return pole_sets, Ts, taps
 

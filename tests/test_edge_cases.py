@@ -104,8 +104,12 @@ def test_low_speed_exact_equals_frequency_integration():
 
 
 def test_pade_refuses_a_chain_too_large_for_very_low_speed():
-    with pytest.raises(ValueError, match=r"^max_states=5000 is not allowed"):
-        evaluate(Vehicle(), 2.0, method="pade")
+    from ayd_ss import PadeSettings
+
+    limit = PadeSettings().max_states
+    for speed in (2.0, 10.0):  # 10 km/h needs ~1900 delay states; the default limit is 1000
+        with pytest.raises(ValueError, match=rf"^max_states={limit} is not allowed.*exact"):
+            evaluate(Vehicle(), speed, method="pade")
 
 
 # -- very light damping -----------------------------------------------------------------------

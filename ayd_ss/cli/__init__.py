@@ -40,9 +40,24 @@ def main(argv: list[str] | None = None) -> int:
     except (CliError, ValueError) as exc:
         sys.stderr.write(f"ayd-ss {args.command}: error: {exc}\n")
         return 2
+    except OSError as exc:  # an unwritable or unreadable path given on the command line
+        sys.stderr.write(f"ayd-ss {args.command}: error: {_path_error(args, exc)}\n")
+        return 2
     except KeyboardInterrupt:
         sys.stderr.write(f"ayd-ss {args.command}: interrupted\n")
         return 130
+
+
+def _path_error(args, exc: OSError) -> str:
+    """Name the option whose path failed, e.g. ``--out=/x/y is not allowed: ...``."""
+    failed = str(exc.filename or "")
+    reason = exc.strerror or str(exc)
+    for key, value in vars(args).items():
+        if isinstance(value, str) and value and key not in ("command", "func") and (
+                failed.startswith(value.rstrip("/")) or value.startswith(failed or "\0")):
+            return (f"--{key.replace('_', '-')}={value} is not allowed: {reason} "
+                    f"({failed}); expected a writable/readable path")
+    return f"cannot use path {failed}: {reason}"
 
 
 if __name__ == "__main__":  # pragma: no cover
