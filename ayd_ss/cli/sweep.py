@@ -175,6 +175,14 @@ def run(args: argparse.Namespace) -> int:
                    weighting=args.weighting, jobs=args.jobs, chunk_size=args.chunk_size,
                    out=args.out, resume=not args.fresh,
                    progress=False if args.no_progress else None, **kw)
+    except ValueError as exc:  # say the CLI option, not the keyword argument
+        msg = str(exc)
+        for lib, opt in (("k=", "--k="), ("c=", "--c="), ("alpha_deg=", "--alpha="),
+                         ("psd_f_hz", "--psd"), ("track=", "--track="), ("speed_kmh", "--speed")):
+            if msg.startswith(lib):
+                msg = opt + msg[len(lib):]
+                break
+        raise CliError(msg) from None
     except KeyboardInterrupt:
         sys.stderr.write(f"ayd-ss sweep: interrupted; finished chunks are kept in "
                          f"{parts_dir(args.out)}; re-run the same command to resume\n")
