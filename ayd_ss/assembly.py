@@ -17,7 +17,11 @@ states prefixed with the element name. Inputs: ``z_<wheelset>`` then
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import lru_cache
+from types import MappingProxyType
+from typing import NamedTuple
 
 import control as ct
 import numpy as np
@@ -41,12 +45,49 @@ class StateSpaceMatrices:
     states: list[str]
 
 
-def _rows(desc: VehicleDescription):
+class _Frame(NamedTuple):
+    """What assembly needs from a description's coordinates, wheelsets and points."""
+
+    cidx: Mapping[str, int]
+    widx: Mapping[str, int]
+    minv: np.ndarray  # (n, 1): 1 / mass
+    body: np.ndarray  # (n, 2n): -[diag(stiffness), diag(damping)], the coordinates' own
+    P: np.ndarray  # (npoints, n): displacement rows of the output points
+    states: tuple[str, ...]  # q, q_dot
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+
+
+@lru_cache(maxsize=64)
+def _frame(coordinates, wheelsets, points) -> _Frame:
+    """Cached per coordinates, wheelsets and points (immutable: frozen, with read-only
+    point rows), which the descriptions of a sweep share."""
+    names = [c.name for c in coordinates]
+    n = len(names)
+    cidx = {c: i for i, c in enumerate(names)}
+    mkc = np.array([(c.mass, c.stiffness, c.damping) for c in coordinates], dtype=float)
+    body = np.zeros((n, 2 * n))
+    body[:, :n] = -np.diag(mkc[:, 1])
+    body[:, n:] = -np.diag(mkc[:, 2])
+    P = np.zeros((len(points), n))
+    for i, p in enumerate(points):
+        for k, v in p.row.items():
+            P[i, cidx[k]] = v
+    minv = 1.0 / mkc[:, :1]
+    for a in (minv, body, P):
+        a.flags.writeable = False
+    return _Frame(
+        MappingProxyType(cidx), MappingProxyType({w: i for i, w in enumerate(wheelsets)}),
+        minv, body, P, tuple(names) + tuple(f"{c}_dot" for c in names),
+        tuple(f"z_{w}" for w in wheelsets) + tuple(f"zdot_{w}" for w in wheelsets),
+        tuple(f"a_{p.name}" for p in points) + tuple(f"w_{p.name}" for p in points))
+
+
+def _rows(desc: VehicleDescription, frame: _Frame | None = None):
     """Kinematic rows (lists) and law matrices per element, in description order."""
-    names = desc.coordinate_names
-    cidx = {n: i for i, n in enumerate(names)}
-    widx = {w: i for i, w in enumerate(desc.wheelsets)}
-    n, nw = len(names), len(desc.wheelsets)
+    fr = frame or _frame(desc.coordinates, desc.wheelsets, desc.points)
+    cidx, widx = fr.cidx, fr.widx
+    n, nw = len(cidx), len(widx)
     seen: dict[int, object] = {}  # elements often share one law object: validate it once
     out = []
     for e in desc.elements:
@@ -64,20 +105,11 @@ def _rows(desc: VehicleDescription):
 
 
 def _state_names(desc: VehicleDescription, rows) -> list[str]:
-    names = desc.coordinate_names
-    states = list(names) + [f"{n}_dot" for n in names]
+    states = list(_frame(desc.coordinates, desc.wheelsets, desc.points).states)
     for e, _, _, law in rows:
-        states += [f"{e.name}_{s}" for s in law.state_labels]
+        if law.state_labels:
+            states += [f"{e.name}_{s}" for s in law.state_labels]
     return states
-
-
-def _point_rows(desc: VehicleDescription) -> np.ndarray:
-    cidx = {n: i for i, n in enumerate(desc.coordinate_names)}
-    P = np.zeros((len(desc.points), len(cidx)))
-    for i, p in enumerate(desc.points):
-        for k, v in p.row.items():
-            P[i, cidx[k]] = v
-    return P
 
 
 def assemble(desc: VehicleDescription) -> StateSpaceMatrices:
@@ -95,42 +127,40 @@ def assemble(desc: VehicleDescription) -> StateSpaceMatrices:
     -------
     StateSpaceMatrices
     """
-    rows = _rows(desc)
-    n = len(desc.coordinates)
-    nw = len(desc.wheelsets)
+    fr = _frame(desc.coordinates, desc.wheelsets, desc.points)
+    rows = _rows(desc, fr)
+    n = len(fr.cidx)
+    nw = len(fr.widx)
     nel = len(rows)
-    ne = [law.nstates for _, _, _, law in rows]
+    laws = [law for _, _, _, law in rows]
+    ne = [law.A.shape[0] for law in laws]
     nl = sum(ne)
     nx = 2 * n + nl
-    mkc = np.array([(c.mass, c.stiffness, c.damping) for c in desc.coordinates], dtype=float)
     # Stack the elements: kinematic rows G (nel, n), wheelset rows Ev (nel, nw) and the
     # feed-through dd, dr of each law.
     G = np.array([g for _, g, _, _ in rows], dtype=float).reshape(nel, n)
     Ev = np.array([ev for _, _, ev, _ in rows], dtype=float).reshape(nel, nw)
-    Dl = np.array([law.D[0, :2] for _, _, _, law in rows], dtype=float).reshape(nel, 2)
+    Dl = np.array([law.D[0] for law in laws], dtype=float).reshape(nel, 2)
 
     A = np.zeros((nx, nx))
     B = np.zeros((nx, 2 * nw))
     A[:n, n:2 * n] = np.eye(n)
     # Generalised forces before scaling by M^-1, F = [Fq, Fv, Fx] x + Bz [z; zd]: each
-    # element adds -G^T F_e with F_e = C_e x_e + dd delta + dr delta_dot, delta = G q - E z.
-    F = np.zeros((n, nx))
-    GdT = G.T * Dl[:, 0]
-    GrT = G.T * Dl[:, 1]
-    F[:, :n] = -(GdT @ G)
-    F[:, n:2 * n] = -(GrT @ G)
-    i = np.arange(n)
-    F[i, i] -= mkc[:, 1]  # the coordinates' own stiffness and damping
-    F[i, n + i] -= mkc[:, 2]
-    Bz = np.concatenate([GdT @ Ev, GrT @ Ev], axis=1)
+    # element adds -G^T F_e with F_e = C_e x_e + dd delta + dr delta_dot, delta = G q - E z,
+    # so one product G^T [dd G, dr G, dd E, dr E] gives the stiffness, damping and input terms.
+    dd, dr = Dl[:, :1], Dl[:, 1:]
+    GF = G.T @ np.concatenate([dd * G, dr * G, dd * Ev, dr * Ev], axis=1)
+    F = np.empty((n, nx))
+    F[:, :2 * n] = fr.body - GF[:, :2 * n]
+    Bz = GF[:, 2 * n:]
     if nl:
         own = np.repeat(np.arange(nel), ne)  # element of each law state
-        dyn = [law for _, _, _, law in rows if law.nstates]
+        dyn = [law for law in laws if law.A.shape[0]]
         bl = np.concatenate([law.B for law in dyn])  # (nl, 2)
         cl = np.concatenate([law.C[0] for law in dyn])  # (nl,)
         o0 = 2 * n
         for law in dyn:  # block diagonal of the laws
-            o1 = o0 + law.nstates
+            o1 = o0 + law.A.shape[0]
             A[o0:o1, o0:o1] = law.A
             o0 = o1
         Gs, Es = G[own], Ev[own]
@@ -141,19 +171,22 @@ def assemble(desc: VehicleDescription) -> StateSpaceMatrices:
         B[sl, nw:] = -bl[:, 1:] * Es
         F[:, 2 * n:] = -(Gs * cl[:, None]).T
     acc_rows = slice(n, 2 * n)
-    minv = 1.0 / mkc[:, :1]
-    A[acc_rows] = minv * F
-    B[acc_rows] = minv * Bz
+    A[acc_rows] = fr.minv * F
+    B[acc_rows] = fr.minv * Bz
 
-    P = _point_rows(desc)
+    P = fr.P
     npnt = P.shape[0]
     C = np.zeros((2 * npnt, nx))
     D = np.zeros((2 * npnt, 2 * nw))
     C[:npnt] = P @ A[acc_rows]
     D[:npnt] = P @ B[acc_rows]
     C[npnt:, :n] = P
-    return StateSpaceMatrices(A, B, C, D, desc.input_names, desc.output_names,
+    return StateSpaceMatrices(A, B, C, D, list(fr.inputs), list(fr.outputs),
                               _state_names(desc, rows))
+
+
+def _point_rows(desc: VehicleDescription) -> np.ndarray:
+    return np.array(_frame(desc.coordinates, desc.wheelsets, desc.points).P)
 
 
 def to_statespace(m: StateSpaceMatrices, name: str = "vehicle") -> ct.StateSpace:

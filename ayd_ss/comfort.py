@@ -237,7 +237,8 @@ class ComfortModel:
         check_stable(self.A, "the vehicle", eigenvalues=lam)
         self.wab, wab_modal = _wab_modal(weighting)
         # wheelset distances behind the first one: tau_j = dist_j / speed
-        self._dist = np.asarray(vehicle.params.delays(1.0), dtype=float)
+        x = np.array(vehicle.params.wheelset_positions)
+        self._dist = x[0] - x  # = params.delays(1.0), without re-validating the speed
         self._modal = None if wab_modal is None else self._modal_form(lam, V, *wab_modal)
 
     # -- the residue form of the delay-free paths ------------------------------------------
@@ -594,8 +595,8 @@ class ComfortModel:
 
 def _result(vw, vu, speed_kmh, spec, method, weighting) -> NMVResult:
     names = list(POINTS)
-    rms = dict(zip(names, map(float, np.sqrt(vw))))
-    rmsu = dict(zip(names, map(float, np.sqrt(vu))))
+    rms = dict(zip(names, np.sqrt(vw).tolist()))
+    rmsu = dict(zip(names, np.sqrt(vu).tolist()))
     nmvs = {k: 6.0 * Z95 * v for k, v in rms.items()}
     pts = {k: PointComfort(rms[k], rmsu[k], nmvs[k], comfort_class(nmvs[k])) for k in names}
     return NMVResult(nmvs["center"], nmvs["front"], nmvs["rear"], rms, rmsu, pts,

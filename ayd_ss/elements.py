@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import control as ct
 
@@ -82,13 +83,19 @@ class Element:
 class OutputPoint:
     """A carbody reference point: vertical displacement ``w = row . q``.
 
-    The acceleration output uses the same row on ``q''``.
+    The acceleration output uses the same row on ``q''``. ``row`` is stored as a
+    read-only mapping.
     """
 
     name: str
     row: Mapping[str, float]
     xi: float = 0.0
     description: str = ""
+
+    def __post_init__(self) -> None:
+        # a read-only copy: assembly caches the point rows per (immutable) point
+        if not isinstance(self.row, MappingProxyType):
+            object.__setattr__(self, "row", MappingProxyType(dict(self.row)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -108,20 +115,19 @@ class VehicleDescription:
         if len(set(enames)) != len(enames):
             raise ValueError(f"elements={enames} is not allowed: names must be unique")
         known, wheels = set(names), set(self.wheelsets)
-        for e in self.elements:
-            bad = set(e.G) - known
-            if bad:
-                raise ValueError(
-                    f"element {e.name!r} G refers to unknown coordinates {sorted(bad)}")
-            bad = set(e.E) - wheels
-            if bad:
-                raise ValueError(f"element {e.name!r} E refers to unknown wheelsets {sorted(bad)}")
+        for e in self.elements:  # issuperset first: the details only when something is wrong
+            if not known.issuperset(e.G):
+                raise ValueError(f"element {e.name!r} G refers to unknown coordinates "
+                                 f"{sorted(set(e.G) - known)}")
+            if not wheels.issuperset(e.E):
+                raise ValueError(f"element {e.name!r} E refers to unknown wheelsets "
+                                 f"{sorted(set(e.E) - wheels)}")
             if e.law is None:
                 raise ValueError(f"element {e.name!r} has law=None: expected a constitutive law")
         for p in self.points:
-            bad = set(p.row) - known
-            if bad:
-                raise ValueError(f"point {p.name!r} refers to unknown coordinates {sorted(bad)}")
+            if not known.issuperset(p.row):
+                raise ValueError(
+                    f"point {p.name!r} refers to unknown coordinates {sorted(set(p.row) - known)}")
 
     @property
     def coordinate_names(self) -> list[str]:
