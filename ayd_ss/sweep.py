@@ -47,6 +47,7 @@ import numpy as np
 from ._validation import in_range, one_of, positive, positive_int
 from .comfort import METHODS, POINTS, Z95, ComfortModel
 from .dampers import DamperModel, Maxwell, damper_from_params
+from .dampers.registry import damper_label
 from .parameters import VehicleParameters
 from .track import TrackSpectrum, track_spectrum
 from .vehicle import Vehicle
@@ -205,14 +206,7 @@ def _damper_name(damper) -> str:
     if damper is None:
         return "none"
     if isinstance(damper, DamperModel):
-        parts = []
-        for key, value in damper.parameters().items():
-            if isinstance(value, (list, tuple)):
-                value = "[" + ", ".join(f"{v:g}" for v in value) + "]"
-            else:
-                value = f"{value:g}"
-            parts.append(f"{key}={value}")
-        return f"{damper.kind} " + ", ".join(parts)
+        return damper_label(damper)
     return "user StateSpace"
 
 

@@ -144,19 +144,13 @@ def damper_from_args(args: argparse.Namespace):
 def damper_label(damper) -> str:
     """One-line description of a damper law for CLI output, e.g. ``maxwell k=1e+07, c=5e+05``."""
     from ..dampers import DamperModel
+    from ..dampers.registry import damper_label as model_label
 
     if damper is None:
         return "no anti-yaw dampers"
     if not isinstance(damper, DamperModel):
         return "user StateSpace"
-    parts = []
-    for key, value in damper.parameters().items():
-        if isinstance(value, (list, tuple)):
-            value = "[" + ", ".join(f"{v:g}" for v in value) + "]"
-        else:
-            value = f"{value:g}"
-        parts.append(f"{key}={value}")
-    return f"{damper.kind} " + ", ".join(parts)
+    return model_label(damper)
 
 
 def vehicle_from_args(args: argparse.Namespace):

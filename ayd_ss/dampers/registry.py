@@ -17,7 +17,7 @@ from .kelvin_voigt import KelvinVoigt
 from .maxwell import Maxwell
 from .zener import Zener
 
-__all__ = ["DAMPER_MODELS", "ALIASES", "damper_class", "damper_from_params",
+__all__ = ["DAMPER_MODELS", "ALIASES", "damper_class", "damper_from_params", "damper_label",
            "load_damper_file", "save_damper_file", "parameter_names"]
 
 DAMPER_MODELS: dict[str, type[DamperModel]] = {
@@ -30,6 +30,18 @@ DAMPER_MODELS: dict[str, type[DamperModel]] = {
 ALIASES = {"kv": "kelvin_voigt", "gmaxwell": "generalized_maxwell",
            "inerter": "inerter_spring_damper", "sls": "zener"}
 """Short names accepted everywhere a model name is."""
+
+
+def damper_label(damper: DamperModel) -> str:
+    """One-line description of a model, e.g. ``maxwell k=1e+07, c=500000``."""
+    parts = []
+    for key, value in damper.parameters().items():
+        if isinstance(value, (list, tuple)):
+            value = "[" + ", ".join(f"{v:g}" for v in value) + "]"
+        else:
+            value = f"{value:g}"
+        parts.append(f"{key}={value}")
+    return f"{damper.kind} " + ", ".join(parts)
 
 
 def damper_class(name: str) -> type[DamperModel]:
