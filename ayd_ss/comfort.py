@@ -163,6 +163,16 @@ class NMVResult:
 
 
 @lru_cache(maxsize=8)
+def _preset_spectrum(name: str) -> TrackSpectrum:
+    return track_spectrum(name)
+
+
+def _spectrum(track: str | float | TrackSpectrum) -> TrackSpectrum:
+    """:func:`track_spectrum`, building each named preset (immutable) only once."""
+    return _preset_spectrum(track) if isinstance(track, str) else track_spectrum(track)
+
+
+@lru_cache(maxsize=8)
 def _wab_modal(weighting: str):
     """The comfort filter and its modal form, shared by every model (read-only arrays)."""
     Aw, Bw, Cw, Dw = (np.array(x, dtype=float) for x in wab_matrices(weighting))
@@ -462,7 +472,7 @@ class ComfortModel:
         if not np.all(np.isfinite(f)) or np.any(f < 0):
             raise ValueError("f_hz is not allowed: expected finite frequencies >= 0 Hz")
         speed = positive("speed", speed, "m/s")
-        spec = track_spectrum(track)
+        spec = _spectrum(track)
         omega = 2 * np.pi * f
         H, Hw = self.track_response(omega, np.asarray(self.vehicle.params.delays(speed)))
         G = 2.0 * spec.temporal_psd(omega, speed)[:, None] * np.abs(H) ** 2
@@ -503,7 +513,7 @@ class ComfortModel:
             shown = bad[0] if bad.size else sp.shape
             raise ValueError(f"speeds_m_s={shown!r} is not allowed: expected a 1-D array of "
                              "finite speeds > 0 m/s")
-        spec = track_spectrum(track)
+        spec = _spectrum(track)
         return self._batch(sp, spec)
 
     def _batch(self, sp: np.ndarray, spec: TrackSpectrum):
@@ -563,7 +573,7 @@ class ComfortModel:
             order of the vehicle's output points (C, B1, B2).
         """
         speed = positive("speed", speed, "m/s")
-        spec = track_spectrum(track)
+        spec = _spectrum(track)
         method = one_of("method", method, METHODS)
         if method == "exact":
             vw, vu = self._batch(np.array([speed]), spec)
@@ -588,7 +598,7 @@ class ComfortModel:
     ) -> NMVResult:
         """NMV_z and RMS values at C, B1 and B2 at ``speed_kmh`` (km/h)."""
         speed_kmh = positive("speed_kmh", speed_kmh, "km/h")
-        spec = track_spectrum(track)
+        spec = _spectrum(track)
         vw, vu = self.variances(speed_kmh / 3.6, spec, method=method, pade=pade)
         return _result(vw, vu, speed_kmh, spec, method, self.weighting)
 

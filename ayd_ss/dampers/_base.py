@@ -317,10 +317,15 @@ def _passive_by_construction(law) -> bool:
             "passive_by_construction", False):
         return False
     values = []
-    for f in fields(law):
-        v = getattr(law, f.name)
+    for name in _field_names(type(law)):
+        v = getattr(law, name)
         values.extend(v if isinstance(v, (list, tuple)) else [v])
     return all(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0 for v in values)
+
+
+@lru_cache(maxsize=64)
+def _field_names(cls: type) -> tuple[str, ...]:
+    return tuple(f.name for f in fields(cls))  # fields() is slow; a class's are fixed
 
 
 @lru_cache(maxsize=512)
