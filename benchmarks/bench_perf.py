@@ -2,15 +2,17 @@
 
 Run from the repository root::
 
-    python benchmarks/bench_perf.py            # ~1 minute
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_perf.py    # ~6 s
 
 Prints one table: the cold ``ayd_ss.nmv`` call (a new damper every call, three points), an
 NMV-against-speed curve of 200 speeds for one vehicle, and, for each, the same quantity by
 frequency integration tuned as a user would tune it (eigen-based responses, the vehicle's
 response on the grid computed once per vehicle, exact ``e^{-j omega tau}``, the smallest
 Gauss-Legendre grid that stays within 1e-6 of the exact variances at every speed used).
-Timings are medians of ``time.perf_counter`` over repeats; the load average is printed
-because the machine is shared.
+Timings are medians of ``time.perf_counter`` over repeats; the cold call is the median of
+five blocks of 300 calls (each block's median), beside its CPU time (``time.thread_time``),
+so that a burst of another user's work shows as a gap between the two rather than as a
+slower library. The load average is printed because the machine is shared.
 """
 
 from __future__ import annotations
@@ -32,12 +34,14 @@ LOW = track_spectrum("low")
 RNG = np.random.default_rng(2020)
 
 
-def median_ms(fn, repeats: int) -> float:
+def median_ms(fn, repeats: int, cpu: bool = False) -> float:
+    """Median wall time (or, with ``cpu``, this thread's CPU time) of one call, ms."""
+    clock = time.thread_time if cpu else time.perf_counter
     t = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = clock()
         fn()
-        t.append(time.perf_counter() - t0)
+        t.append(clock() - t0)
     return 1e3 * float(np.median(t))
 
 
@@ -104,18 +108,21 @@ def tuned_grid(models, speeds_for) -> int:
 
 def main() -> None:
     print(f"ayd_ss benchmark; load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
-    n_cold = 300
-    ks = 10 ** RNG.uniform(6, 8, n_cold)
-    cs = 10 ** RNG.uniform(4, 6, n_cold)
-    als = RNG.uniform(0, 30, n_cold)
+    n_cold, n_blocks = 300, 5
+    n_draw = 2 * n_blocks * n_cold  # a new damper for every timed call (no cache hits)
+    ks = 10 ** RNG.uniform(6, 8, n_draw)
+    cs = 10 ** RNG.uniform(4, 6, n_draw)
+    als = RNG.uniform(0, 30, n_draw)
     ayd_ss.nmv(300.0)
     it = iter(range(10**9))
 
     def cold_exact():
-        i = next(it) % n_cold
+        i = next(it) % n_draw
         ayd_ss.nmv(300.0, k=ks[i], c=cs[i], alpha_deg=als[i])
 
-    t_cold = median_ms(cold_exact, n_cold)
+    blocks = [median_ms(cold_exact, n_cold, cpu=clock) for _ in range(n_blocks)
+              for clock in (False, True)]
+    t_cold, t_cold_cpu = float(np.median(blocks[::2])), float(np.median(blocks[1::2]))
 
     speeds = np.linspace(20.0, 400.0, 200) / 3.6
     veh = Vehicle(damper=Maxwell(1e7, 5e5), alpha=math.radians(10.0))
@@ -159,6 +166,8 @@ def main() -> None:
     for name, a, b, note in rows:
         ratio = b / a if "per second" not in name else a / b
         print(f"{name:<44}{a:>12.4g}{b:>12.4g}{ratio:>12.3g}  {note}")
+    print(f"cold nmv, CPU time of this thread (median of {n_blocks} x {n_cold}): "
+          f"{t_cold_cpu:.4g} ms")
     print(f"frequency vs exact over the curve: max relative difference {agree:.1e}")
     print(f"closed-form fallbacks to the Gramian path on the curve: {n_fallback} of 200 speeds")
     print("targets: cold nmv <= 0.5 ms; curve >= 20000 speed points/s")

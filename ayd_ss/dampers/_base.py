@@ -198,7 +198,7 @@ def _raw_matrices(law: DamperModel) -> LawMatrices | None:
     if not isinstance(raw, _RawLaw):
         return None
     try:
-        mats = [np.atleast_2d(np.asarray(m)) for m in raw[:4]]
+        mats = [np.array(m, ndmin=2) for m in raw[:4]]  # copies: safe to make read-only
     except Exception:  # noqa: BLE001
         return None
     n = len(raw.states)
@@ -209,9 +209,9 @@ def _raw_matrices(law: DamperModel) -> LawMatrices | None:
     if (A.shape != (n, n) or B.shape != (n, 2) or C.shape != (1, n) or D.shape != (1, 2)
             or any(m.dtype.kind not in "biuf" for m in mats)):
         return None
-    out = [m.astype(float) for m in mats]
-    # one reduction: any inf or nan makes the sum non-finite (so does overflow: full route)
-    if not math.isfinite(sum(float(m.sum()) for m in out)):
+    out = [m.astype(float, copy=False) for m in mats]
+    # a handful of entries: checked as Python floats, cheaper than one reduction per matrix
+    if not all(map(math.isfinite, [x for m in out for x in m.ravel().tolist()])):
         return None
     if n == 1:
         if not out[0][0, 0] < 0:
@@ -224,7 +224,7 @@ def _raw_matrices(law: DamperModel) -> LawMatrices | None:
         except ValueError:
             return None
     for m in out:
-        m.flags.writeable = False
+        m.setflags(write=False)
     return LawMatrices(*out, raw.states)
 
 
