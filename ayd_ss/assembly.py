@@ -83,9 +83,14 @@ def _frame(coordinates, wheelsets, points) -> _Frame:
         tuple(f"a_{p.name}" for p in points) + tuple(f"w_{p.name}" for p in points))
 
 
+def _frame_of(desc: VehicleDescription) -> _Frame:
+    # tuple(): a description given lists still hashes (tuple() of a tuple is a no-op)
+    return _frame(tuple(desc.coordinates), tuple(desc.wheelsets), tuple(desc.points))
+
+
 def _rows(desc: VehicleDescription, frame: _Frame | None = None):
     """Kinematic rows (lists) and law matrices per element, in description order."""
-    fr = frame or _frame(desc.coordinates, desc.wheelsets, desc.points)
+    fr = frame or _frame_of(desc)
     cidx, widx = fr.cidx, fr.widx
     n, nw = len(cidx), len(widx)
     seen: dict[int, object] = {}  # elements often share one law object: validate it once
@@ -105,7 +110,7 @@ def _rows(desc: VehicleDescription, frame: _Frame | None = None):
 
 
 def _state_names(desc: VehicleDescription, rows) -> list[str]:
-    states = list(_frame(desc.coordinates, desc.wheelsets, desc.points).states)
+    states = list(_frame_of(desc).states)
     for e, _, _, law in rows:
         if law.state_labels:
             states += [f"{e.name}_{s}" for s in law.state_labels]
@@ -127,7 +132,7 @@ def assemble(desc: VehicleDescription) -> StateSpaceMatrices:
     -------
     StateSpaceMatrices
     """
-    fr = _frame(desc.coordinates, desc.wheelsets, desc.points)
+    fr = _frame_of(desc)
     rows = _rows(desc, fr)
     n = len(fr.cidx)
     nw = len(fr.widx)
@@ -186,7 +191,7 @@ def assemble(desc: VehicleDescription) -> StateSpaceMatrices:
 
 
 def _point_rows(desc: VehicleDescription) -> np.ndarray:
-    return np.array(_frame(desc.coordinates, desc.wheelsets, desc.points).P)
+    return np.array(_frame_of(desc).P)
 
 
 def to_statespace(m: StateSpaceMatrices, name: str = "vehicle") -> ct.StateSpace:
