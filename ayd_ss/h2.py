@@ -323,8 +323,9 @@ def shaped_delayed_variances(
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``a @ b`` for 2-D arrays, by BLAS only while OpenBLAS keeps it single-threaded.
 
-    Above ~2.6e5 multiply-adds OpenBLAS threads the product, and a threaded call on a
-    busy machine costs far more than the arithmetic; einsum never threads.
+    OpenBLAS threads a product from ``M N K = 65536 * 4`` multiply-adds (``interface/gemm.c``,
+    default build), and a threaded call on a busy machine costs far more than the
+    arithmetic; einsum never threads.
     """
     if a.shape[0] * a.shape[1] * b.shape[1] <= 200_000:
         return a @ b
