@@ -7,6 +7,7 @@ parameters -> bending -> dampers (constitutive laws) -> elements/layout (descrip
 """
 
 from ._validation import ConvergenceError as ConvergenceError
+from ._validation import NumericalAccuracyWarning as NumericalAccuracyWarning
 from ._validation import UnstableSystemError as UnstableSystemError
 from .bending import BendingMode as BendingMode
 from .bending import bending_mode as bending_mode

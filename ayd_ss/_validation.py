@@ -90,6 +90,11 @@ class UnstableSystemError(ValueError):
     """
 
 
+class NumericalAccuracyWarning(UserWarning):
+    """A result was computed but its accuracy is limited by conditioning; the message says how
+    much."""
+
+
 class ConvergenceError(RuntimeError):
     """A numerical procedure did not reach its accuracy target."""
 

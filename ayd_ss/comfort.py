@@ -21,6 +21,7 @@ and the unweighted RMS at the points C (``center``), B1 (``front``) and B2 (``re
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -28,7 +29,14 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.stats import norm
 
-from ._validation import ConvergenceError, UnstableSystemError, check_stable, one_of, positive
+from ._validation import (
+    ConvergenceError,
+    NumericalAccuracyWarning,
+    UnstableSystemError,
+    check_stable,
+    one_of,
+    positive,
+)
 from .delays import PadeSettings
 from .filters import wab_matrices
 from .h2 import (
@@ -245,6 +253,7 @@ class ComfortModel:
         self.Da = m.D[:npt]
         lam, V = np.linalg.eig(self.A)
         check_stable(self.A, "the vehicle", eigenvalues=lam)
+        _warn_if_stiff(lam)
         self.wab, wab_modal = _wab_modal(weighting)
         # wheelset distances behind the first one: tau_j = dist_j / speed
         x = np.array(vehicle.params.wheelset_positions)
@@ -601,6 +610,25 @@ class ComfortModel:
         spec = _spectrum(track)
         vw, vu = self.variances(speed_kmh / 3.6, spec, method=method, pade=pade)
         return _result(vw, vu, speed_kmh, spec, method, self.weighting)
+
+
+STIFF_RATE = 3e8
+"""Largest ``|eigenvalue|`` of the vehicle (rad/s) above which the exact variances are
+reported as inaccurate (:class:`NumericalAccuracyWarning`)."""
+
+
+def _warn_if_stiff(lam: np.ndarray) -> None:
+    # Both exact routes (closed form and Gramian + expm) lose about 1e-14 x max|lambda|
+    # relative accuracy when a law relaxes far faster than the vehicle moves: measured
+    # 1.5e-7 at 1e8 rad/s, 1.7e-6 at 1e9 and 8.5e-5 at 1e10 (Maxwell k/c = 1e8 ... 1e10,
+    # against frequency integration and the dashpot limit). Slow poles do no such harm.
+    fastest = float(np.max(np.abs(lam)))
+    if fastest > STIFF_RATE:
+        warnings.warn(
+            f"the vehicle has an eigenvalue of magnitude {fastest:.2e} rad/s: exact variances "
+            f"are accurate to only about {1e-14 * fastest:.0e} relative; a law this stiff is "
+            "better modelled by its stiff limit (e.g. a Maxwell element with k/c >> 1e6 1/s "
+            "as a dashpot, KelvinVoigt(k=0, c))", NumericalAccuracyWarning, stacklevel=3)
 
 
 def _result(vw, vu, speed_kmh, spec, method, weighting) -> NMVResult:
