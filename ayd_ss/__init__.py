@@ -12,6 +12,7 @@ from ._validation import UnstableSystemError as UnstableSystemError
 from .bending import BendingMode as BendingMode
 from .bending import bending_mode as bending_mode
 from .chain import comfort_chain as comfort_chain
+from .chain import track_transfer as track_transfer
 from .comfort import ComfortModel as ComfortModel
 from .comfort import NMVResult as NMVResult
 from .comfort import PointComfort as PointComfort

@@ -17,7 +17,7 @@ from .filters import wab
 from .track import TrackSpectrum, track_spectrum
 from .vehicle import Vehicle
 
-__all__ = ["comfort_chain", "chain_matrices", "CHAIN_OUTPUTS"]
+__all__ = ["comfort_chain", "chain_matrices", "track_transfer", "CHAIN_OUTPUTS"]
 
 
 def _outputs(points: list[str]) -> list[str]:
@@ -134,3 +134,62 @@ def comfort_chain(
     # The vehicle's displacement outputs are not part of the chain.
     return ct.interconnect(blocks, inplist=["w"], outlist=outs, inputs=["w"], outputs=outs,
                            ignore_outputs=[f"w_{p}" for p in points], name="comfort_chain")
+
+
+def track_transfer(
+    vehicle: Vehicle | None = None,
+    speed_kmh: float = 300.0,
+    *,
+    pade: PadeSettings | None = None,
+) -> ct.StateSpace:
+    """Carbody acceleration per unit track irregularity, with Padé wheelset delays.
+
+    ``H_p(s) = sum_j e^{-s tau_j} (H_z,pj(s) + s H_zdot,pj(s))``: the delays and the vehicle
+    in series, driven by the irregularity ``eta`` under the first wheelset alone. The rate
+    input ``eta_dot`` of the delay chain is eliminated exactly: the chain is strictly proper
+    from ``eta_dot``, so with ``xi = x - B_rate eta`` it needs ``eta`` only.
+
+    Parameters
+    ----------
+    vehicle : Vehicle, optional
+        Defaults to ``Vehicle()``.
+    speed_kmh : float
+        km/h, > 0.
+    pade : PadeSettings, optional
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``eta`` (m); outputs ``a_C, a_B1, a_B2`` (m/s^2).
+
+    Examples
+    --------
+    >>> import control as ct, numpy as np
+    >>> from ayd_ss import Vehicle
+    >>> from ayd_ss.chain import track_transfer
+    >>> H = track_transfer(Vehicle(damper=None), 200.0)
+    >>> H.input_labels, H.output_labels
+    (['eta'], ['a_C', 'a_B1', 'a_B2'])
+    """
+    veh = vehicle if vehicle is not None else Vehicle()
+    speed = positive("speed_kmh", speed_kmh, "km/h") / 3.6
+    Ad, Bd, Cd, Dd = (np.asarray(x, dtype=float)
+                      for x in wheelset_delay_matrices(veh.params.delays(speed),
+                                                       pade or PadeSettings()))
+    m = veh.matrices
+    npt = len(veh.description.points)
+    Av, Bv, Ca, Da = m.A, m.B, m.C[:npt], m.D[:npt]
+    nd, nv = Ad.shape[0], Av.shape[0]
+    # delays (inputs eta, eta_dot) then the vehicle
+    A = np.block([[Ad, np.zeros((nd, nv))], [Bv @ Cd, Av]])
+    B = np.vstack([Bd, Bv @ Dd])
+    C = np.hstack([Da @ Cd, Ca])
+    D = Da @ Dd
+    if np.any(D[:, 1] != 0):
+        raise ValueError("the vehicle has a feedthrough from the wheelset rates to the "
+                         "accelerations: its response to eta alone is improper")
+    b_eta, b_rate = B[:, :1], B[:, 1:2]
+    states = [f"pade_x{i}" for i in range(nd)] + list(m.states)
+    return ct.ss(A, A @ b_rate + b_eta, C, C @ b_rate + D[:, :1], inputs=["eta"],
+                 outputs=[f"a_{p.name}" for p in veh.description.points], states=states,
+                 name="track_transfer")

@@ -69,3 +69,26 @@ def test_pade_chain_variance_converges_to_exact_with_order():
         errs.append(np.max(np.abs(pw / exact - 1)))
     assert errs[2] < errs[0]
     assert errs[2] < 1e-3
+
+
+@pytest.mark.parametrize("damper", [None, "maxwell"])
+def test_track_transfer_matches_exact_delays_in_band(damper):
+    from ayd_ss.chain import track_transfer
+    from ayd_ss.dampers import Maxwell
+
+    veh = Vehicle(damper=None if damper is None else Maxwell(5e7, 1e6))
+    speed_kmh = 150.0
+    H = track_transfer(veh, speed_kmh)
+    assert H.input_labels == ["eta"] and H.output_labels == ["a_C", "a_B1", "a_B2"]
+    w = 2 * np.pi * np.array([0.3, 1.2, 4.0, 8.0, 15.0, 25.0])
+    exact, _ = ComfortModel(veh).track_response(w, np.asarray(veh.params.delays(speed_kmh / 3.6)))
+    got = H(1j * w)[:, 0, :].T  # (freqs, outputs)
+    # Padé phase budget: 0.01 rad per wheelset up to 30 Hz
+    assert np.allclose(got, exact, rtol=0.02, atol=1e-3 * np.max(np.abs(exact)))
+    # at low frequency a rigid track lifts the body with it: a = -omega^2 eta
+    a0 = H(1j * 1e-3)[:, 0]
+    assert np.allclose(a0, -(1e-3) ** 2, rtol=1e-3)
+    ct.bode_plot(H, omega=np.logspace(-1, 2.5, 40))
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
