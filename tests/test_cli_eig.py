@@ -57,3 +57,12 @@ def test_help_on_every_subcommand(capsys):
             main([name, "--help"])
         assert exc.value.code == 0
         assert "usage" in capsys.readouterr().out
+
+
+def test_version(capsys):
+    import ayd_ss
+
+    with pytest.raises(SystemExit) as exc:
+        main(["--version"])
+    assert exc.value.code == 0
+    assert capsys.readouterr().out.strip() == f"ayd-ss {ayd_ss.__version__}"
