@@ -47,6 +47,14 @@ class _Extend(_Given):
         super().__call__(parser, namespace, [*old, *values], option_string)
 
 
+def add_weighting_option(p: argparse.ArgumentParser) -> None:
+    """``--weighting``: the Wb parameter sets of :data:`ayd_ss.filters.WEIGHTINGS`."""
+    from ..filters import WEIGHTINGS
+
+    p.add_argument("--weighting", choices=list(WEIGHTINGS), default="en12299",
+                   help="Wb parameter set (default EN 12299)")
+
+
 def add_vehicle_options(p: argparse.ArgumentParser) -> None:
     """``--k --c --alpha --no-ayd`` and ``--damper --damper-param --damper-file``.
 

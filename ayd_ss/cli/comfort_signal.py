@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from ._common import CliError, finite_float
+from ._common import CliError, add_weighting_option, finite_float
 
 HELP = ("EN 12299 standard-method NMV_z and continuous comfort Cc from a measured vertical "
         "acceleration CSV (m/s^2)")
@@ -19,8 +19,7 @@ def register(sub) -> None:
                    help="sample rate, Hz (needed without a time_s column)")
     p.add_argument("--column", default=None, metavar="NAME",
                    help="acceleration column to use (needed when there are several)")
-    p.add_argument("--weighting", choices=["en12299", "iso8041"], default="en12299",
-                   help="Wb parameter set (default EN 12299)")
+    add_weighting_option(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 

@@ -6,7 +6,14 @@ import argparse
 import json
 import math
 
-from ._common import CliError, add_vehicle_options, damper_label, finite_float, vehicle_from_args
+from ._common import (
+    CliError,
+    add_vehicle_options,
+    add_weighting_option,
+    damper_label,
+    finite_float,
+    vehicle_from_args,
+)
 
 HELP = "comfort index NMV_z (EN 12299, Gaussian form) at the carbody centre and bogies"
 
@@ -34,8 +41,7 @@ def register(sub) -> None:
                    help="ORE B176 track quality, or the coefficient A in rad m (default low)")
     p.add_argument("--method", choices=["exact", "pade", "frequency"], default="exact",
                    help="variance method (default exact: Lyapunov with exact delays)")
-    p.add_argument("--weighting", choices=["en12299", "iso8041"], default="en12299",
-                   help="Wb parameter set (default EN 12299)")
+    add_weighting_option(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 

@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from ._common import CliError, damper_from_args, damper_label
+from ._common import CliError, add_weighting_option, damper_from_args, damper_label
 from .nmv import track_arg
 
 HELP = "NMV_z over a grid of speed, k, c, alpha (and PSDs, eigenfrequencies) to NetCDF"
@@ -79,8 +79,7 @@ def register(sub) -> None:
                    help="also store the carbody eigenfrequencies and damping ratios")
     p.add_argument("--method", choices=["exact", "pade", "frequency"], default="exact",
                    help="variance method (default exact)")
-    p.add_argument("--weighting", choices=["en12299", "iso8041"], default="en12299",
-                   help="Wb parameter set (default EN 12299)")
+    add_weighting_option(p)
     p.add_argument("--jobs", type=int, default=None, metavar="N",
                    help="worker processes (default: all cores; 1 runs in this process)")
     p.add_argument("--chunk-size", type=int, default=None, metavar="N",
