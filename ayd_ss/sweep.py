@@ -338,8 +338,10 @@ def _load_chunk(path: Path) -> dict[str, np.ndarray]:
 
 def _clear_parts(parts: Path) -> None:
     if parts.is_dir():
-        for p in parts.glob("chunk-*.npz"):
-            p.unlink()
+        # a run killed mid-write leaves its temporary files (.chunk-*.npz.tmp-*) behind too
+        for pattern in ("chunk-*.npz", ".chunk-*.npz.tmp-*", ".manifest.json.tmp-*"):
+            for p in parts.glob(pattern):
+                p.unlink(missing_ok=True)
         (parts / "manifest.json").unlink(missing_ok=True)
         try:
             parts.rmdir()

@@ -93,3 +93,15 @@ def test_ctrl_c_exits_130_and_says_how_to_resume(tmp_path):
     assert str(parts_dir(out)) in lines[0]
     assert len(list(parts_dir(out).glob("chunk-*.npz"))) >= 1 and not out.exists()
     assert os.path.isfile(parts_dir(out) / "manifest.json")
+
+
+def test_finished_sweep_clears_temporaries_of_a_killed_run(tmp_path):
+    """A SIGKILL during a chunk write leaves a temporary file; the re-run removes it."""
+    from ayd_ss.sweep import parts_dir, sweep
+
+    out = tmp_path / "r.nc"
+    parts = parts_dir(out)
+    parts.mkdir()
+    (parts / ".chunk-00000.npz.tmp-123-abcdef12").write_bytes(b"half a chunk")
+    sweep([100.0, 200.0], k=[1e7], c=[5e5], jobs=1, out=out, progress=False)
+    assert out.exists() and not parts.exists()
