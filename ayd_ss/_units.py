@@ -10,7 +10,17 @@ from __future__ import annotations
 import math
 import warnings
 
-__all__ = ["MAX_SPEED_KMH", "MAX_SPEED_MS", "kmh_to_ms", "speed_ms", "mounting_angle_deg"]
+import numpy as np
+
+__all__ = [
+    "MAX_SPEED_KMH",
+    "MAX_SPEED_MS",
+    "kmh_to_ms",
+    "speeds_kmh_to_ms",
+    "speed_ms",
+    "speeds_ms",
+    "mounting_angle_deg",
+]
 
 MAX_SPEED_KMH = 600.0
 """Largest running speed accepted (km/h). The rail speed record is 574.8 km/h (TGV, 2007);
@@ -62,6 +72,49 @@ def kmh_to_ms(value: object, name: str = "speed_kmh") -> float:
 
 MAX_SPEED_MS = MAX_SPEED_KMH / 3.6
 """:data:`MAX_SPEED_KMH` in m/s."""
+
+
+def _speed_array(values: object, name: str, hi: float, unit: str) -> np.ndarray:
+    """``values`` as a 1-D float array, every entry finite and in ``(0, hi]``."""
+    try:
+        arr = np.atleast_1d(np.asarray(values, dtype=float))
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"{name}={values!r} is not allowed: expected speeds in "
+                         f"(0, {hi:.4g}] {unit}") from None
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"{name} has shape {arr.shape}, which is not allowed: expected "
+                         "a non-empty 1-D sequence of speeds")
+    bad = ~(np.isfinite(arr) & (arr > 0.0) & (arr <= hi))
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise ValueError(f"{name}[{i}]={float(arr[i])!r} is not allowed: expected a speed in "
+                         f"(0, {hi:.4g}] {unit}")
+    return arr
+
+
+def speeds_kmh_to_ms(values: object, name: str = "speeds_kmh") -> np.ndarray:
+    """Running speeds in km/h, checked like :func:`kmh_to_ms`, as a 1-D array in m/s.
+
+    The one check of a speed array at the public edge: every entry finite and in
+    ``(0, MAX_SPEED_KMH]``; the message names the first offending entry.
+
+    Examples
+    --------
+    >>> speeds_kmh_to_ms([36.0, 360.0])
+    array([ 10., 100.])
+    """
+    return _speed_array(values, name, MAX_SPEED_KMH, "km/h") / 3.6
+
+
+def speeds_ms(values: object, name: str = "speeds") -> np.ndarray:
+    """Running speeds in m/s, checked: a 1-D array, every entry in ``(0, MAX_SPEED_MS]``.
+
+    Examples
+    --------
+    >>> speeds_ms([10.0, 50.0])
+    array([10., 50.])
+    """
+    return _speed_array(values, name, MAX_SPEED_MS, f"m/s ({MAX_SPEED_KMH:g} km/h)")
 
 
 def speed_ms(value: object, name: str = "speed") -> float:
