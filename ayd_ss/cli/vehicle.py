@@ -34,7 +34,7 @@ def register(sub) -> None:
 
 
 def run_template(args: argparse.Namespace) -> int:
-    from ..model.vehicle_file import data_path, packaged_vehicles
+    from ..io.vehicle_file import data_path, packaged_vehicles
 
     names = packaged_vehicles()
     if args.name not in names:
@@ -45,7 +45,7 @@ def run_template(args: argparse.Namespace) -> int:
 
 
 def run_list(args: argparse.Namespace) -> int:
-    from ..model.vehicle_file import packaged_vehicles
+    from ..io.vehicle_file import packaged_vehicles
 
     print("\n".join(packaged_vehicles()))
     return 0
@@ -56,7 +56,7 @@ def _g(value) -> str:
 
 
 def run_show(args: argparse.Namespace) -> int:
-    from ..model.vehicle_file import _PARAM_NOTES, load_vehicle
+    from ..io.vehicle_file import _PARAM_NOTES, load_vehicle
 
     try:
         veh = load_vehicle(args.file)

@@ -189,19 +189,19 @@ class Vehicle:
     @classmethod
     def from_file(cls, path) -> Vehicle:
         """Read a vehicle file (TOML); see :func:`ayd_ss.load_vehicle`."""
-        from .vehicle_file import load_vehicle
+        from ..io.vehicle_file import load_vehicle
 
         return load_vehicle(path)
 
     def to_file(self, path) -> None:
         """Write the vehicle as a TOML vehicle file; see :func:`ayd_ss.save_vehicle`."""
-        from .vehicle_file import save_vehicle
+        from ..io.vehicle_file import save_vehicle
 
         save_vehicle(self, path)
 
     def to_toml(self) -> str:
         """The vehicle file's text (what :meth:`to_file` writes)."""
-        from .vehicle_file import vehicle_to_toml
+        from ..io.vehicle_file import vehicle_to_toml
 
         return vehicle_to_toml(self)
 

@@ -7,7 +7,7 @@ import pytest
 
 from ayd_ss import Carbody, Point, Vehicle, VehicleParameters, data_path, load_vehicle
 from ayd_ss.dampers import GeneralizedMaxwell, KelvinVoigt, Maxwell, Zener, save_damper_file
-from ayd_ss.model.vehicle_file import packaged_vehicles, vehicle_from_toml, vehicle_to_toml
+from ayd_ss.io.vehicle_file import packaged_vehicles, vehicle_from_toml, vehicle_to_toml
 
 
 def _same_vehicle(a, b):

@@ -48,9 +48,9 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
-from .bending import Carbody
-from .layout import Point
-from .parameters import VehicleParameters
+from ..model.bending import Carbody
+from ..model.layout import Point
+from ..model.parameters import VehicleParameters
 
 __all__ = ["load_vehicle", "save_vehicle", "vehicle_to_toml", "vehicle_from_toml",
            "data_path", "packaged_vehicles"]
@@ -116,7 +116,7 @@ def packaged_vehicles() -> list[str]:
 
     Examples
     --------
-    >>> from ayd_ss.model.vehicle_file import packaged_vehicles
+    >>> from ayd_ss.io.vehicle_file import packaged_vehicles
     >>> packaged_vehicles()
     ['manchester', 'reference']
     """
@@ -192,7 +192,7 @@ def vehicle_from_toml(text: str, *, source: str = "<string>", base_dir=None):
     -------
     Vehicle
     """
-    from .vehicle import Vehicle
+    from ..model.vehicle import Vehicle
 
     try:
         doc = tomllib.loads(text)
@@ -412,7 +412,7 @@ def vehicle_to_toml(vehicle) -> str:
     Examples
     --------
     >>> from ayd_ss import Vehicle
-    >>> from ayd_ss.model.vehicle_file import vehicle_from_toml, vehicle_to_toml
+    >>> from ayd_ss.io.vehicle_file import vehicle_from_toml, vehicle_to_toml
     >>> text = vehicle_to_toml(Vehicle())
     >>> vehicle_from_toml(text).params == Vehicle().params
     True
