@@ -1,23 +1,16 @@
-"""Damper rig data: reading, synthetic data, and least-squares fits of damper models.
+"""Least-squares fits of damper models to rig data.
 
-Test rigs report the dynamic stiffness ``Z(j omega) = K' + j K''`` of a damper against
-frequency: storage ``K'`` and loss ``K''`` stiffness, or magnitude ``|Z|`` and loss angle
-``atan2(K'', K')``. :func:`read_damper_csv` reads either form, :func:`fit_damper` fits any
-registered model with parameters to it (Kelvin-Voigt, Maxwell, Zener, Maxwell with
-bushing, N-branch generalised Maxwell, inerter network), and says when a fit cannot be
-right (:attr:`FitResult.warnings`). :func:`save_fit` writes a fit atomically as strict
-JSON; :func:`sample_data_path` finds the rig data shipped with the package.
+:func:`fit_damper` fits any registered model with parameters (Kelvin-Voigt, Maxwell,
+Zener, Maxwell with bushing, N-branch generalised Maxwell, inerter network) to the
+dynamic stiffness of a :class:`~ayd_ss.dampers.rig_data.DamperData`, and says when a fit
+cannot be right (:attr:`FitResult.warnings`). Rig-data and fit files are read and written
+by :mod:`ayd_ss.io.damper_files`.
 """
 
 from __future__ import annotations
 
-import csv
-import json
 import math
-import os
 from dataclasses import dataclass, field
-from importlib.resources import files
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -25,256 +18,20 @@ import scipy.optimize
 
 from .._validation import ConvergenceError, positive_int
 from ._base import DamperModel
-from .registry import ALIASES, _write_text_atomic, damper_from_params
+from .registry import ALIASES, damper_from_params
+from .rig_data import DamperData as DamperData
+from .rig_data import synthetic_damper_data as synthetic_damper_data
 
-__all__ = ["DamperData", "FitResult", "read_damper_csv", "write_damper_csv", "fit_damper",
-           "synthetic_damper_data", "FIT_MODELS", "SAMPLES", "sample_data_path", "save_fit"]
-
-FREQ = "frequency_hz"
-STORAGE = "storage_stiffness_N_per_m"
-LOSS = "loss_stiffness_N_per_m"
-MAG = "stiffness_magnitude_N_per_m"
-ANGLE = "loss_angle_deg"
+__all__ = ["DamperData", "FitResult", "fit_damper", "synthetic_damper_data", "FIT_MODELS",
+           "MAX_RESIDUAL"]
 
 FIT_MODELS = ("kelvin_voigt", "maxwell", "zener", "maxwell_bushing", "generalized_maxwell",
               "inerter_spring_damper")
 """Models :func:`fit_damper` fits (every registered one; aliases as
 :data:`ayd_ss.dampers.registry.ALIASES`)."""
-SAMPLES = {"maxwell": "synthetic_maxwell.csv", "zener": "synthetic_zener.csv",
-           "gmaxwell": "synthetic_gmaxwell.csv"}
-"""Rig data shipped with the package: name -> file in ``ayd_ss/data``."""
 MAX_RESIDUAL = 0.1
 """Default largest acceptable RMS relative residual of a fit (10 %)."""
 _BOUND = 1e8  # parameters are fitted within a factor 1e8 of their natural scale
-
-
-def sample_data_path(name: str) -> Path:
-    """Path of a rig-data sample shipped inside the package (works after any install).
-
-    Parameters
-    ----------
-    name : {"maxwell", "zener", "gmaxwell"}
-        Model the synthetic data were made from (2 % noise; the recipe is in the file).
-
-    Returns
-    -------
-    pathlib.Path
-
-    Examples
-    --------
-    >>> from ayd_ss.dampers.fitting import read_damper_csv, sample_data_path
-    >>> len(read_damper_csv(sample_data_path("zener")))
-    30
-    """
-    key = {"generalized_maxwell": "gmaxwell"}.get(name, name)
-    if key not in SAMPLES:
-        raise ValueError(f"name={name!r} is not allowed: expected one of "
-                         f"{', '.join(map(repr, SAMPLES))}")
-    res = files("ayd_ss") / "data" / SAMPLES[key]
-    path = Path(str(res))
-    if not path.is_file():  # e.g. a zipped install
-        raise ValueError(f"sample {name!r} is not available as a file at {path}")
-    return path
-
-
-@dataclass(frozen=True, eq=False)
-class DamperData:
-    """Measured dynamic stiffness of a damper.
-
-    Parameters
-    ----------
-    frequency_hz : array
-        Test frequencies, Hz, finite and > 0.
-    storage, loss : array
-        Storage ``Re Z`` and loss ``Im Z`` stiffness, N/m, finite.
-    source : str
-        Where the data came from (a file name), for messages.
-    """
-
-    frequency_hz: np.ndarray
-    storage: np.ndarray
-    loss: np.ndarray
-    source: str = ""
-
-    def __post_init__(self) -> None:
-        arrs = {}
-        for name in ("frequency_hz", "storage", "loss"):
-            a = np.asarray(getattr(self, name), dtype=float)
-            if a.ndim != 1:
-                raise ValueError(f"{name} has shape {a.shape}: expected a 1-D array")
-            bad = np.flatnonzero(~np.isfinite(a))
-            if bad.size:
-                raise ValueError(f"{name}[{bad[0]}]={a[bad[0]]!r} is not allowed: expected "
-                                 "finite values")
-            arrs[name] = a
-        if not (arrs["frequency_hz"].size == arrs["storage"].size == arrs["loss"].size):
-            raise ValueError("frequency_hz, storage and loss have different lengths: expected "
-                             "one value of each per test frequency")
-        if arrs["frequency_hz"].size == 0:
-            raise ValueError("damper data has no rows: expected at least one test frequency")
-        bad = np.flatnonzero(arrs["frequency_hz"] <= 0)
-        if bad.size:
-            raise ValueError(f"frequency_hz[{bad[0]}]={arrs['frequency_hz'][bad[0]]:g} is not "
-                             "allowed: expected a finite value > 0 Hz")
-        for name, a in arrs.items():
-            a.setflags(write=False)
-            object.__setattr__(self, name, a)
-
-    @classmethod
-    def from_magnitude_angle(cls, frequency_hz, magnitude, loss_angle_deg, source: str = ""):
-        """Build from ``|Z|`` (N/m) and loss angle (degrees)."""
-        mag = np.asarray(magnitude, dtype=float)
-        phi = np.radians(np.asarray(loss_angle_deg, dtype=float))
-        return cls(frequency_hz, mag * np.cos(phi), mag * np.sin(phi), source)
-
-    @property
-    def omega(self) -> np.ndarray:
-        """Angular frequencies, rad/s."""
-        return 2 * np.pi * self.frequency_hz
-
-    @property
-    def z(self) -> np.ndarray:
-        """Complex dynamic stiffness ``storage + j loss`` (N/m)."""
-        return self.storage + 1j * self.loss
-
-    @property
-    def magnitude(self) -> np.ndarray:
-        return np.abs(self.z)
-
-    @property
-    def loss_angle_deg(self) -> np.ndarray:
-        return np.degrees(np.arctan2(self.loss, self.storage))
-
-    def __len__(self) -> int:
-        return self.frequency_hz.size
-
-
-def _cell(text: str, col: str, where: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not math.isfinite(value):
-        raise ValueError(f"{where}: {col}={text.strip()!r} is not allowed: expected a finite "
-                         "number")
-    return value
-
-
-def read_damper_csv(path: str | os.PathLike) -> DamperData:
-    """Read rig data from a CSV file.
-
-    The header names ``frequency_hz`` and either ``storage_stiffness_N_per_m`` and
-    ``loss_stiffness_N_per_m``, or ``stiffness_magnitude_N_per_m`` and
-    ``loss_angle_deg``; other columns are ignored. Lines starting with ``#`` and blank
-    lines are skipped. Rows are numbered as lines of the file, from 1 (as a spreadsheet
-    shows them).
-
-    Parameters
-    ----------
-    path : str or path-like
-
-    Returns
-    -------
-    DamperData
-
-    Raises
-    ------
-    ValueError
-        Naming the file and row: a missing column, a missing, non-numeric or non-finite
-        cell, a frequency that is not > 0, a negative magnitude, or a loss angle outside
-        ``[-180, 180]`` degrees.
-
-    Examples
-    --------
-    >>> from importlib.resources import files
-    >>> from ayd_ss.dampers import read_damper_csv
-    >>> data = read_damper_csv(files("ayd_ss") / "data" / "synthetic_maxwell.csv")
-    >>> len(data)
-    30
-    """
-    name = os.fspath(path)
-    try:
-        fh = open(path, newline="", encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise ValueError(f"damper data file {name!r} does not exist") from None
-    except OSError as exc:  # a directory, no permission...
-        raise ValueError(f"damper data file {name!r} cannot be read: {exc.strerror}") from None
-    reader = csv.reader(fh)
-    try:
-        with fh:
-            rows = [(i, r) for i, r in enumerate(reader, 1)
-                    if r and any(c.strip() for c in r) and not r[0].lstrip().startswith("#")]
-    except UnicodeDecodeError:
-        raise ValueError(f"{name}: not UTF-8 text: expected a CSV file") from None
-    except csv.Error as exc:  # e.g. a field longer than the csv module's limit
-        raise ValueError(f"{name}, row {reader.line_num}: malformed CSV ({exc})") from None
-    if not rows:
-        raise ValueError(f"{name}: no header row: expected columns {FREQ} and either "
-                         f"{STORAGE}, {LOSS} or {MAG}, {ANGLE}")
-    hline, header = rows[0]
-    cols = {c.strip(): j for j, c in enumerate(header)}
-    if FREQ in cols and STORAGE in cols and LOSS in cols:
-        wanted, polar = (FREQ, STORAGE, LOSS), False
-    elif FREQ in cols and MAG in cols and ANGLE in cols:
-        wanted, polar = (FREQ, MAG, ANGLE), True
-    else:
-        have = STORAGE in cols or LOSS in cols or not (MAG in cols or ANGLE in cols)
-        need = (FREQ, STORAGE, LOSS) if have else (FREQ, MAG, ANGLE)
-        missing = [c for c in need if c not in cols]
-        raise ValueError(f"{name}, row {hline} (header): missing column {missing[0]!r}: "
-                         f"expected {FREQ} and either {STORAGE}, {LOSS} or {MAG}, {ANGLE}")
-    out = np.empty((len(rows) - 1, 3))
-    for n, (line, cells) in enumerate(rows[1:]):
-        where = f"{name}, row {line}"
-        for j, col in enumerate(wanted):
-            k = cols[col]
-            if k >= len(cells) or not cells[k].strip():
-                raise ValueError(f"{where}: {col} is missing: expected a finite number")
-            out[n, j] = _cell(cells[k], col, where)
-        f, a, b = out[n]
-        if f <= 0:
-            raise ValueError(f"{where}: {FREQ}={f:g} is not allowed: expected a finite "
-                             "value > 0 Hz")
-        if polar and a < 0:
-            raise ValueError(f"{where}: {MAG}={a:g} is not allowed: expected a value >= 0")
-        if polar and not -180.0 <= b <= 180.0:
-            raise ValueError(f"{where}: {ANGLE}={b:g} is not allowed: expected degrees in "
-                             "[-180, 180]")
-    if out.shape[0] == 0:
-        raise ValueError(f"{name}: no data rows after the header (row {hline})")
-    if polar:
-        return DamperData.from_magnitude_angle(out[:, 0], out[:, 1], out[:, 2], source=name)
-    return DamperData(out[:, 0], out[:, 1], out[:, 2], source=name)
-
-
-def write_damper_csv(data: DamperData, path: str | os.PathLike, *, polar: bool = False,
-                     comment: str = "") -> None:
-    """Write rig data as CSV (storage/loss, or magnitude/loss angle with ``polar=True``)."""
-    with open(path, "w", newline="", encoding="utf-8") as fh:
-        for line in comment.splitlines():
-            fh.write(f"# {line}\n")
-        w = csv.writer(fh, lineterminator="\n")
-        if polar:
-            w.writerow([FREQ, MAG, ANGLE])
-            rows = zip(data.frequency_hz, data.magnitude, data.loss_angle_deg)
-        else:
-            w.writerow([FREQ, STORAGE, LOSS])
-            rows = zip(data.frequency_hz, data.storage, data.loss)
-        for r in rows:
-            w.writerow([f"{v:.10g}" for v in r])
-
-
-def synthetic_damper_data(model: DamperModel, frequency_hz, *, noise: float = 0.02,
-                          seed: int = 0) -> DamperData:
-    """Rig data from a known model with relative complex Gaussian noise.
-
-    ``Z_meas = Z(j omega) (1 + noise (n1 + j n2))``, ``n1, n2 ~ N(0, 1)`` independent.
-    """
-    f = np.asarray(frequency_hz, dtype=float)
-    z = model.dynamic_stiffness(2 * np.pi * f)
-    rng = np.random.default_rng(seed)
-    z = z * (1 + noise * (rng.standard_normal(f.size) + 1j * rng.standard_normal(f.size)))
-    return DamperData(f, z.real, z.imag, source=f"synthetic {model!r}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -382,26 +139,6 @@ class FitResult:
         lines.append(f"rms relative residual {self.rms_relative_residual:.4g} "
                      f"({self.n_points} points, {self.dof} dof)")
         return "\n".join(lines)
-
-
-def save_fit(fit: FitResult, path: str | os.PathLike) -> None:
-    """Write a fit as strict JSON, atomically: the file is complete or untouched.
-
-    The document is built and serialised first (``allow_nan=False``), written to a
-    temporary file beside ``path`` and renamed over it.
-
-    Parameters
-    ----------
-    fit : FitResult
-    path : str or path-like
-
-    Raises
-    ------
-    OSError
-        If the directory cannot be written (``path`` is then unchanged).
-    """
-    text = json.dumps(fit.to_dict(), indent=2, allow_nan=False) + "\n"
-    _write_text_atomic(path, text)
 
 
 def _layout(kind: str, branches: int) -> tuple[tuple[str, ...], bool]:
@@ -686,3 +423,15 @@ def fit_damper(data: DamperData, model: str = "maxwell", *, branches: int | None
                      "Jacobian): standard errors undefined")
     return FitResult(kind, names, vals, se, cov, float(np.sqrt(r @ r)), rms, m, dof,
                      data.source, int(sol.nfev), tuple(notes), fixed)
+
+
+def __getattr__(name: str):
+    # The file readers and writers that lived here (read_damper_csv, write_damper_csv,
+    # save_fit, sample_data_path, SAMPLES) are in ayd_ss.io.damper_files, which sits above
+    # the dampers; looked up on first use so that the old import path keeps working.
+    from ..io import damper_files
+
+    try:
+        return getattr(damper_files, name)
+    except AttributeError:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
