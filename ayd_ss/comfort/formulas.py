@@ -1,8 +1,7 @@
 """The Gaussian NMV formula, once: ``Z95`` and :func:`nmv_from_rms`.
 
-A module without imports from the package, so that the weighting modules (which
-:mod:`ayd_ss.comfort.model` imports) can use it without an import cycle;
-:mod:`ayd_ss.comfort.model` re-exports both names.
+Used by the comfort model (which re-exports both names), the ride indices and the EN 12299
+standard method (:mod:`ayd_ss.comfort.standard_method`).
 """
 
 from __future__ import annotations

@@ -3,6 +3,11 @@
 One class, :class:`ComfortScale`, for every index: bands ``[lower, upper)`` with a label.
 Bands may overlap (ISO 2631-1 Annex C gives overlapping ranges on purpose); a value in
 several bands gets all their labels, joined by ``" / "``.
+
+The UIC 513 / EN 12299 mean-comfort scale is written once, :data:`NMV_SCALE`;
+:func:`comfort_class` and :data:`COMFORT_SCALE` are read from it. The module imports
+nothing from the package, so the weightings, the standard method and the comfort model
+all import it downward.
 """
 
 from __future__ import annotations
@@ -10,7 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["ComfortScale", "NMV_SCALE"]
+__all__ = ["ComfortScale", "NMV_SCALE", "COMFORT_SCALE", "comfort_class"]
 
 
 @dataclass(frozen=True)
@@ -66,4 +71,32 @@ NMV_SCALE = ComfortScale(
      (4.0, 5.0, "uncomfortable"), (5.0, math.inf, "very uncomfortable")),
     name="NMV (UIC 513 / EN 12299)",
 )
-"""UIC 513 / EN 12299 mean-comfort scale (as :data:`ayd_ss.comfort.model.COMFORT_SCALE`)."""
+"""UIC 513 / EN 12299 mean-comfort scale: ``NMV < 1`` very comfortable ... ``>= 5`` very
+uncomfortable."""
+
+COMFORT_SCALE = tuple((upper, label) for _, upper, label in NMV_SCALE.bands)
+""":data:`NMV_SCALE` as ``(upper bound of NMV, meaning)`` pairs, in increasing order."""
+
+
+def comfort_class(value: float) -> str:
+    """The UIC 513 / EN 12299 class of an NMV value (:data:`NMV_SCALE`).
+
+    Parameters
+    ----------
+    value : float
+        ``NMV`` (dimensionless), finite and ``>= 0``.
+
+    Returns
+    -------
+    str
+        ``"very comfortable"`` (``< 1``), ``"comfortable"`` (``1-2``), ``"medium"``
+        (``2-4``), ``"uncomfortable"`` (``4-5``) or ``"very uncomfortable"`` (``>= 5``).
+
+    Examples
+    --------
+    >>> comfort_class(0.99), comfort_class(1.0), comfort_class(7.0)
+    ('very comfortable', 'comfortable', 'very uncomfortable')
+    """
+    if not math.isfinite(value) or value < 0:
+        raise ValueError(f"nmv={value!r} is not allowed: expected a finite value >= 0")
+    return NMV_SCALE.classify(value)

@@ -227,3 +227,44 @@ def test_index_from_acceleration_bad_index_is_one_line():
     with pytest.raises(ValueError, match="index='comfort' is not allowed") as info:
         index_from_acceleration(np.zeros(1000), 200.0, index="comfort")
     assert "\n" not in str(info.value)
+
+
+def test_standard_method_lives_in_comfort_and_old_paths_still_work():
+    # the digital realisation stays in weighting/, the standard method is in comfort/
+    from ayd_ss.comfort import standard_method as sm
+
+    for name in ("standard_nmv", "continuous_comfort", "comfort_from_acceleration",
+                 "comfort_from_weighted", "index_from_acceleration", "RecordIndex",
+                 "StandardComfort", "ZoneComfort", "ContinuousComfort", "BLOCK_S",
+                 "N_BLOCKS", "check_record_length"):
+        assert getattr(en12299, name) is getattr(sm, name), name
+        assert name in dir(en12299)
+    assert weight_acceleration.__module__ == "ayd_ss.weighting.en12299"
+    with pytest.raises(AttributeError, match="no_such_name"):
+        en12299.no_such_name  # noqa: B018
+
+
+@pytest.mark.parametrize(("nmv", "label"), [
+    (0.0, "very comfortable"), (0.999, "very comfortable"), (1.0, "comfortable"),
+    (1.999, "comfortable"), (2.0, "medium"), (3.999, "medium"), (4.0, "uncomfortable"),
+    (4.999, "uncomfortable"), (5.0, "very uncomfortable"), (1e6, "very uncomfortable"),
+])
+def test_one_comfort_scale(nmv, label):
+    # EN 12299 / UIC 513 bands: < 1, [1, 2), [2, 4), [4, 5), >= 5
+    from ayd_ss.comfort.model import comfort_class as model_class
+    from ayd_ss.weighting.scales import NMV_SCALE, comfort_class
+
+    assert comfort_class(nmv) == label
+    assert NMV_SCALE.classify(nmv) == label
+    assert model_class(nmv) == label
+    # a zone of the standard method is classed on the same scale
+    zone = comfort_from_weighted(np.full(30000, nmv / 6.0), 100.0).zones[0]
+    assert zone.comfort == comfort_class(zone.nmv)
+
+
+@pytest.mark.parametrize("bad", [-0.1, math.nan, math.inf])
+def test_comfort_class_refuses_non_values(bad):
+    from ayd_ss.weighting.scales import comfort_class
+
+    with pytest.raises(ValueError, match=r"^nmv=.* is not allowed: expected a finite value >= 0"):
+        comfort_class(bad)
