@@ -51,6 +51,7 @@ else:  # pragma: no cover - Python 3.10
 from ..model.bending import Carbody
 from ..model.layout import Point
 from ..model.parameters import VehicleParameters
+from ..model.vehicle import Vehicle
 
 __all__ = ["load_vehicle", "save_vehicle", "vehicle_to_toml", "vehicle_from_toml",
            "data_path", "packaged_vehicles"]
@@ -192,8 +193,6 @@ def vehicle_from_toml(text: str, *, source: str = "<string>", base_dir=None):
     -------
     Vehicle
     """
-    from ..model.vehicle import Vehicle
-
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
