@@ -23,9 +23,11 @@ def register(sub) -> None:
                         "(Manchester benchmark coach, rigid carbody)")
     t.set_defaults(func=run_template)
     s = actions.add_parser(
-        "show", help="parameters, carbody modes, points and damper of a vehicle file",
+        "show", help="parameters, carbody modes, points, damper and lateral model of a "
+                     "vehicle file",
         description="Print a vehicle file's parameters, the derived modal values of each "
-                    "bending mode (modal mass, stiffness, frequency, damping) and its points.")
+                    "bending mode (modal mass, stiffness, frequency, damping), its points, "
+                    "its anti-yaw damper and its lateral model ([lateral]).")
     s.add_argument("file", metavar="FILE", help="vehicle file (TOML) or a packaged name")
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.set_defaults(func=run_show)
@@ -56,15 +58,19 @@ def _g(value) -> str:
 
 
 def run_show(args: argparse.Namespace) -> int:
-    from ..io.vehicle_file import _PARAM_NOTES, load_vehicle
+    from dataclasses import asdict
+
+    from ..io.vehicle_file import _LATERAL_NOTES, _PARAM_NOTES, load_lateral, load_vehicle
 
     try:
         veh = load_vehicle(args.file)
+        lateral = load_lateral(args.file, required=False)
     except ValueError as exc:
         raise CliError(str(exc)) from None
     info = veh.summary()
+    lat = None if lateral is None else asdict(lateral)
     if args.json:
-        print(json.dumps({"file": args.file, **info}))
+        print(json.dumps({"file": args.file, **info, "lateral": lat}))
         return 0
     lines = [f"Vehicle {args.file}", "", "parameters (SI units):"]
     for key, value in info["parameters"].items():
@@ -96,5 +102,13 @@ def run_show(args: argparse.Namespace) -> int:
         lines += ["", f"anti-yaw dampers: {d['model']} {params}, alpha = {d['alpha_deg']:g} deg"]
     ws = ", ".join(f"{x:+g}" for x in info["wheelset_positions_m"])
     lines += [f"wheelsets at x = {ws} m; {info['states']} states"]
+    if lat is None:
+        lines += ["", "lateral model: none (no [lateral] table; ayd-ss stability and design "
+                      "need one, see ayd-ss vehicle template)"]
+    else:
+        lines += ["", "lateral model ([lateral]; mc, mb, ac, ab from [parameters]):"]
+        for key, value in lat.items():
+            text = str(value).lower() if isinstance(value, bool) else _g(float(value))
+            lines.append(f"  {key:<24} {text:>12}   {_LATERAL_NOTES[key]}")
     print("\n".join(lines))
     return 0

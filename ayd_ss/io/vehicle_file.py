@@ -48,6 +48,11 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
+from ..lateral.parameters import (
+    SHARED_FIELDS,
+    LateralParameters,
+    lateral_parameters_from_mapping,
+)
 from ..model.bending import Carbody
 from ..model.layout import Point
 from ..model.parameters import VehicleParameters
@@ -76,6 +81,34 @@ _PARAM_NOTES = {
     "mm": "bending modal mass of mode 1, kg (omit: from EI, mc, Lc)",
     "km": "bending modal stiffness of mode 1, N/m (omit: from EI, mc, Lc)",
     "cm": "bending modal damping of mode 1, N s/m",
+}
+_LATERAL_NOTES = {
+    "mw": "wheelset mass, kg",
+    "Iwz": "wheelset yaw inertia, kg m^2",
+    "mb": "bogie-frame mass, kg (from [parameters])",
+    "Ibz": "bogie-frame yaw inertia, kg m^2",
+    "mc": "carbody mass, kg (from [parameters])",
+    "Icz": "carbody yaw inertia, kg m^2",
+    "ac": "half the bogie pivot spacing, m (from [parameters])",
+    "ab": "half the bogie wheelbase, m (from [parameters])",
+    "r0": "nominal wheel rolling radius, m",
+    "l0": "half the contact-point distance, m",
+    "conicity": "equivalent conicity, -",
+    "f11": "Kalker longitudinal creep coefficient per wheel, N",
+    "f22": "Kalker lateral creep coefficient per wheel, N",
+    "f23": "Kalker lateral/spin coefficient per wheel, N m (0: no spin)",
+    "f33": "Kalker spin coefficient per wheel, N m^2 (0: no spin)",
+    "gravitational_stiffness": "add W lam / l0 per wheelset",
+    "kpx": "primary longitudinal stiffness per axlebox, N/m",
+    "cpx": "primary longitudinal damping per axlebox, N s/m",
+    "kpy": "primary lateral stiffness per axlebox, N/m",
+    "cpy": "primary lateral damping per axlebox, N s/m",
+    "dp": "lateral semi-spacing of the primary axleboxes, m",
+    "ksy": "secondary lateral stiffness per bogie, N/m",
+    "csy": "secondary lateral damping per bogie, N s/m",
+    "kspsi": "secondary yaw stiffness per bogie, N m/rad",
+    "cspsi": "secondary yaw damping per bogie, N m s/rad",
+    "d_a": "lateral offset of each anti-yaw damper, m",
 }
 _IDENT_EQ = re.compile(r"[A-Za-z_][A-Za-z0-9_\[\]]*=")
 
@@ -197,6 +230,11 @@ def vehicle_from_toml(text: str, *, source: str = "<string>", base_dir=None):
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"{source}: not a valid TOML file: {_one_line(exc)}") from None
+    if not doc:  # nothing but blanks and comments: most likely the wrong file
+        raise ValueError(f"{source}: an empty vehicle file is not allowed: expected at least "
+                         "one of the sections [parameters], [carbody], [[points]], "
+                         "[anti_yaw_damper] and [lateral] (an empty [parameters] table "
+                         "keeps Table 2)")
     unknown = [k for k in doc if k not in SECTIONS]
     if unknown:
         raise ValueError(f"{source}: key {unknown[0]!r} is not allowed: expected the sections "
@@ -210,7 +248,7 @@ def vehicle_from_toml(text: str, *, source: str = "<string>", base_dir=None):
     points = _points(doc["points"], source) if "points" in doc else None
     damper, alpha_deg = _damper(doc.get("anti_yaw_damper"), source, base_dir)
     if "lateral" in doc:  # validated here, so a bad [lateral] table fails every command alike
-        _lateral(doc["lateral"], source)
+        _lateral(doc["lateral"], source, params)
     try:
         return Vehicle(params, damper, alpha_deg=alpha_deg, carbody=carbody, points=points)
     except ValueError as exc:
@@ -222,37 +260,50 @@ def vehicle_from_toml(text: str, *, source: str = "<string>", base_dir=None):
         raise ValueError(f"{source}: {msg}") from None
 
 
-def _lateral(table: dict, source: str):
-    from ..lateral.parameters import lateral_parameters_from_mapping
+def _lateral(table: dict, source: str, params: VehicleParameters) -> LateralParameters:
+    # the lateral model's masses and geometry are the vehicle's (one vehicle, one set)
+    return lateral_parameters_from_mapping(table, source, vertical=params)
 
-    return lateral_parameters_from_mapping(table, source)
 
-
-def load_lateral(path: str | os.PathLike):
-    """Read the ``[lateral]`` table of a vehicle file (see :mod:`ayd_ss.lateral`).
+def load_lateral(path: str | os.PathLike, *, required: bool = True):
+    """Read the lateral model of a vehicle file: its ``[lateral]`` table, with the masses
+    and geometry it shares with the vertical model (``mc``, ``mb``, ``ac``, ``ab``) from
+    ``[parameters]`` (see :mod:`ayd_ss.lateral`).
 
     Parameters
     ----------
     path : str or path-like
         A TOML vehicle file, or the name of a packaged vehicle.
+    required : bool
+        ``False``: return ``None`` for a file without a ``[lateral]`` table.
 
     Returns
     -------
-    LateralParameters
+    LateralParameters or None
 
     Raises
     ------
     ValueError
-        The file is not a valid vehicle file, or has no ``[lateral]`` table.
+        The file is not a valid vehicle file, a ``[lateral]`` value contradicts
+        ``[parameters]``, or (``required=True``) the file has no ``[lateral]`` table.
+
+    Examples
+    --------
+    >>> from ayd_ss.io.vehicle_file import load_lateral
+    >>> lat = load_lateral("reference")
+    >>> lat.mc, lat.ac, lat.conicity
+    (34000.0, 9.5, 0.15)
     """
     p = _resolve(path)
-    load_vehicle(p)  # the whole file is checked, not only its lateral table
+    vehicle = load_vehicle(p)  # the whole file is checked, not only its lateral table
     doc = tomllib.loads(p.read_text(encoding="utf-8"))
     if "lateral" not in doc:
+        if not required:
+            return None
         raise ValueError(f"vehicle file {os.fspath(path)!r} has no [lateral] table: expected "
                          "one for the lateral model (see ayd-ss vehicle template --name "
                          "reference)")
-    return _lateral(doc["lateral"], os.fspath(path))
+    return _lateral(doc["lateral"], os.fspath(path), vehicle.params)
 
 
 def _one_line(exc: BaseException) -> str:
@@ -405,8 +456,34 @@ def _line(key: str, value: Any, note: str = "") -> str:
     return f"{text:<34}# {note}" if note else text
 
 
-def vehicle_to_toml(vehicle) -> str:
+def _lateral_lines(lateral: LateralParameters, params: VehicleParameters) -> list[str]:
+    for key in SHARED_FIELDS:
+        if getattr(lateral, key) != getattr(params, key):
+            raise ValueError(f"lateral.{key}={getattr(lateral, key)!r} is not allowed: it "
+                             f"contradicts the vehicle's {key}={getattr(params, key)!r}; "
+                             "expected one set of masses and one geometry")
+    out = ["# The lateral model (ayd-ss stability, ayd-ss design; ayd_ss.lateral). Its masses",
+           "# and geometry mc, mb, ac and ab are those of [parameters]; a different value",
+           "# here is refused. ayd_ss.lateral.LateralParameters gives the defaults' sources.",
+           "[lateral]"]
+    for f in fields(LateralParameters):
+        if f.name in SHARED_FIELDS:
+            continue
+        value = getattr(lateral, f.name)
+        out.append(_line(f.name, value if isinstance(value, bool) else float(value),
+                         _LATERAL_NOTES[f.name]))
+    return out
+
+
+def vehicle_to_toml(vehicle, lateral: LateralParameters | None = None) -> str:
     """The text of the vehicle file for ``vehicle`` (see :func:`save_vehicle`).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    lateral : LateralParameters, optional
+        The lateral model, written as a ``[lateral]`` table (its ``mc``, ``mb``, ``ac``,
+        ``ab`` must be the vehicle's; they are read from ``[parameters]``).
 
     Examples
     --------
@@ -468,10 +545,13 @@ def vehicle_to_toml(vehicle) -> str:
     else:
         raise ValueError("damper=<user StateSpace> is not allowed in a vehicle file: expected "
                          "a registered damper model (ayd_ss.dampers) or None")
+    if lateral is not None:
+        out += [""] + _lateral_lines(lateral, p)
     return "\n".join(out) + "\n"
 
 
-def save_vehicle(vehicle, path: str | os.PathLike) -> None:
+def save_vehicle(vehicle, path: str | os.PathLike, *,
+                 lateral: LateralParameters | None = None) -> None:
     """Write ``vehicle`` as a TOML vehicle file that :func:`load_vehicle` reads back exactly.
 
     Parameters
@@ -480,7 +560,9 @@ def save_vehicle(vehicle, path: str | os.PathLike) -> None:
         Its damper must be a registered model (or ``None``); a user StateSpace cannot be
         written. Without a damper the mounting angle is not stored.
     path : str or path-like
+    lateral : LateralParameters, optional
+        Also write the lateral model (``[lateral]``, read back by :func:`load_lateral`).
     """
-    text = vehicle_to_toml(vehicle)
+    text = vehicle_to_toml(vehicle, lateral)
     with open(path, "w", encoding="utf-8") as fh:
         fh.write(text)

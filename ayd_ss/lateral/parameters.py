@@ -47,12 +47,16 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 
 from .._validation import nonnegative, positive
-from ..model.parameters import delays_behind_leading, two_bogie_wheelsets
+from ..model.parameters import VehicleParameters, delays_behind_leading, two_bogie_wheelsets
 
-__all__ = ["LateralParameters", "lateral_parameters_from_mapping", "GRAVITY"]
+__all__ = ["LateralParameters", "lateral_parameters_from_mapping", "GRAVITY", "SHARED_FIELDS"]
 
 GRAVITY = 9.81
 """Standard gravity for the (optional) gravitational stiffness, m/s^2."""
+
+SHARED_FIELDS = ("mc", "mb", "ac", "ab")
+"""Fields the lateral model shares with :class:`~ayd_ss.VehicleParameters`: one vehicle has
+one set of masses and one geometry, so a vehicle file gives them once, in ``[parameters]``."""
 
 _BOOL_FIELDS = ("gravitational_stiffness",)
 _NONNEG_FIELDS = ("f23", "f33", "kpx", "cpx", "kpy", "cpy", "ksy", "csy", "kspsi", "cspsi")
@@ -184,7 +188,8 @@ class LateralParameters:
         return replace(self, **changes)
 
 
-def lateral_parameters_from_mapping(mapping: Mapping, source: str = "vehicle file"
+def lateral_parameters_from_mapping(mapping: Mapping, source: str = "vehicle file", *,
+                                    vertical: VehicleParameters | None = None
                                     ) -> LateralParameters:
     """Build :class:`LateralParameters` from a ``[lateral]`` table (missing keys: defaults).
 
@@ -194,6 +199,10 @@ def lateral_parameters_from_mapping(mapping: Mapping, source: str = "vehicle fil
         Keys are the field names of :class:`LateralParameters`, values in SI units.
     source : str
         Named in error messages (e.g. the file path).
+    vertical : VehicleParameters, optional
+        The same vehicle's ``[parameters]``. The shared quantities (:data:`SHARED_FIELDS`:
+        ``mc``, ``mb``, ``ac``, ``ab``) are then taken from it; a table value that differs
+        from it is refused.
 
     Returns
     -------
@@ -209,6 +218,9 @@ def lateral_parameters_from_mapping(mapping: Mapping, source: str = "vehicle fil
     >>> p = lateral_parameters_from_mapping({"conicity": 0.2, "d_a": 1.2}, "coach.toml")
     >>> p.conicity, p.d_a
     (0.2, 1.2)
+    >>> from ayd_ss import VehicleParameters
+    >>> lateral_parameters_from_mapping({}, vertical=VehicleParameters(mc=45000.0)).mc
+    45000.0
     >>> lateral_parameters_from_mapping({"lambda": 0.2}, "coach.toml")
     Traceback (most recent call last):
     ...
@@ -228,6 +240,15 @@ def lateral_parameters_from_mapping(mapping: Mapping, source: str = "vehicle fil
             raise ValueError(f"{source}: [lateral] {key}={value!r} is not allowed: expected a "
                              "number (SI units)")
         values[key] = float(value) if key not in _BOOL_FIELDS else value
+    if vertical is not None:
+        for key in SHARED_FIELDS:
+            shared = float(getattr(vertical, key))
+            if key in values and values[key] != shared:
+                raise ValueError(
+                    f"{source}: lateral.{key}={mapping[key]!r} is not allowed: it contradicts "
+                    f"the vehicle's {key}={shared!r} ([parameters], Table 2 where omitted); "
+                    f"expected {', '.join(SHARED_FIELDS)} once, in [parameters]")
+            values[key] = shared
     try:
         return LateralParameters(**values)
     except ValueError as exc:

@@ -7,7 +7,12 @@ import pytest
 
 from ayd_ss import Carbody, Point, Vehicle, VehicleParameters, data_path, load_vehicle
 from ayd_ss.dampers import GeneralizedMaxwell, KelvinVoigt, Maxwell, Zener, save_damper_file
-from ayd_ss.io.vehicle_file import packaged_vehicles, vehicle_from_toml, vehicle_to_toml
+from ayd_ss.io.vehicle_file import (
+    packaged_vehicles,
+    vehicle_from_toml,
+    vehicle_to_toml,
+)
+from ayd_ss.lateral import LateralParameters
 
 
 def _same_vehicle(a, b):
@@ -58,7 +63,7 @@ def test_packaged_reference_file_is_the_paper_vehicle():
     # the packaged file is what to_file writes today (apart from the version line)
     strip = [ln for ln in data_path("vehicles/reference.toml").read_text().splitlines()
              if not ln.startswith("# Written by")]
-    assert strip == [ln for ln in Vehicle().to_toml().splitlines()
+    assert strip == [ln for ln in vehicle_to_toml(Vehicle(), LateralParameters()).splitlines()
                      if not ln.startswith("# Written by")]
 
 
