@@ -1,5 +1,8 @@
-"""Damper rig-data files (CSV) and fit files (JSON).
+"""Damper files (JSON), rig-data files (CSV) and fit files (JSON).
 
+:func:`save_damper_file` writes a damper model or a fit as JSON and
+:func:`load_damper_file` reads it back (``ayd-ss fit-damper`` writes such files; a vehicle
+file's ``[anti_yaw_damper] file = ...`` names one).
 :func:`read_damper_csv` reads rig data in either form (storage and loss stiffness, or
 magnitude and loss angle) into a :class:`~ayd_ss.dampers.rig_data.DamperData`,
 :func:`write_damper_csv` writes it, :func:`save_fit` writes a
@@ -13,16 +16,20 @@ import csv
 import json
 import math
 import os
+import tempfile
 from importlib.resources import files
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from ..dampers._base import DamperModel
 from ..dampers.fitting import FitResult
-from ..dampers.registry import _write_text_atomic
+from ..dampers.registry import damper_from_params
 from ..dampers.rig_data import DamperData
 
-__all__ = ["read_damper_csv", "write_damper_csv", "save_fit", "sample_data_path", "SAMPLES"]
+__all__ = ["load_damper_file", "save_damper_file", "read_damper_csv", "write_damper_csv",
+           "save_fit", "sample_data_path", "SAMPLES"]
 
 FREQ = "frequency_hz"
 STORAGE = "storage_stiffness_N_per_m"
@@ -196,3 +203,110 @@ def save_fit(fit: FitResult, path: str | os.PathLike) -> None:
     """
     text = json.dumps(fit.to_dict(), indent=2, allow_nan=False) + "\n"
     _write_text_atomic(path, text)
+
+
+def _write_text_atomic(path: str | os.PathLike, text: str) -> None:
+    """Write ``text`` to ``path`` atomically: the file is complete or untouched.
+
+    The text goes to a temporary file beside ``path`` (same directory, so the rename
+    cannot cross file systems), is flushed to disk and renamed over ``path`` with
+    :func:`os.replace`; on any failure the temporary file is removed and ``path`` keeps
+    its previous content.
+
+    Raises
+    ------
+    OSError
+        If the directory cannot be written (``path`` is then unchanged).
+    """
+    target = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp",
+                               dir=target.parent if str(target.parent) else ".")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, target)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def save_damper_file(model_or_fit: Any, path: str | os.PathLike) -> None:
+    """Write a damper model, or a :class:`~ayd_ss.dampers.FitResult`, as JSON, atomically.
+
+    The file holds ``{"model": name, "params": {...}}`` and, for a fit, a ``"fit"``
+    object (standard errors, residual). :func:`load_damper_file` reads both. The document
+    is serialised first (strict JSON), then written to a temporary file beside ``path``
+    and renamed over it: an existing file is replaced whole or left as it was.
+
+    Parameters
+    ----------
+    model_or_fit : DamperModel or FitResult
+    path : str or path-like
+
+    Raises
+    ------
+    ValueError
+        If ``model_or_fit`` is neither, or does not serialise to strict JSON (e.g. a
+        non-finite parameter); ``path`` is then unchanged.
+    OSError
+        If the directory cannot be written (``path`` is then unchanged).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from ayd_ss.dampers import Maxwell
+    >>> from ayd_ss.io.damper_files import load_damper_file
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     save_damper_file(Maxwell(k=1e7, c=5e5), pathlib.Path(d) / "ayd.json")
+    ...     load_damper_file(pathlib.Path(d) / "ayd.json")
+    Maxwell(k=10000000.0, c=500000.0)
+    """
+    if isinstance(model_or_fit, DamperModel):
+        doc = model_or_fit.to_dict()
+    elif hasattr(model_or_fit, "to_dict") and hasattr(model_or_fit, "model"):
+        doc = model_or_fit.to_dict()
+    else:
+        raise ValueError(f"model_or_fit={model_or_fit!r} is not allowed: expected a "
+                         "DamperModel or a FitResult")
+    try:
+        text = json.dumps(doc, indent=2, allow_nan=False) + "\n"
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"model_or_fit={model_or_fit!r} is not allowed: it does not "
+                         f"serialise to strict JSON ({exc})") from None
+    _write_text_atomic(path, text)
+
+
+def load_damper_file(path: str | os.PathLike) -> DamperModel:
+    """Read a damper file written by :func:`save_damper_file` (or ``ayd-ss fit-damper``).
+
+    Raises
+    ------
+    ValueError
+        If the file is missing, is not JSON, or does not describe a registered model.
+    """
+    try:
+        with open(path, encoding="utf-8") as fh:
+            doc = json.load(fh)
+    except FileNotFoundError:
+        raise ValueError(f"damper file {os.fspath(path)!r} does not exist") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        msg = str(exc).splitlines()[0]
+        raise ValueError(f"damper file {os.fspath(path)!r} is not valid JSON: {msg}") from None
+    if not isinstance(doc, dict) or not isinstance(doc.get("model"), str) \
+            or not isinstance(doc.get("params"), dict):
+        raise ValueError(f"damper file {os.fspath(path)!r} is not allowed: expected an object "
+                         'with "model" (a name) and "params" (an object)')
+    params = doc["params"]
+    for key, value in params.items():
+        vals = value if isinstance(value, list) else [value]
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                   and math.isfinite(v) for v in vals):
+            raise ValueError(f"damper file {os.fspath(path)!r}: parameter {key}={value!r} is "
+                             "not allowed: expected finite numbers")
+    try:
+        return damper_from_params(doc["model"], **params)
+    except ValueError as exc:
+        raise ValueError(f"damper file {os.fspath(path)!r}: {exc}") from None

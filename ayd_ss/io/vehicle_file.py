@@ -387,7 +387,8 @@ def _points(entries: Any, source: str) -> tuple[Point, ...]:
 
 
 def _damper(table: dict | None, source: str, base_dir) -> tuple[Any, float]:
-    from ..dampers import damper_from_params, load_damper_file
+    from ..dampers import damper_from_params
+    from .damper_files import load_damper_file
 
     if table is None:
         return None, 10.0
