@@ -13,9 +13,6 @@ cache                                                  what it saves
 ``comfort.h2._terms`` (16)                             the index pairs of the closed form
 ``comfort.h2._filter_terms`` (64)                      the closed form's track-filter and
                                                        delay factors per batch of speeds
-``comfort.methods.exact._filter_poles`` (64)           the track-filter poles per batch of
-                                                       speeds (the closed form's pole check)
-``comfort.methods.exact._pole_scale`` (8)              the weighting poles' scale (same check)
 ``comfort.plant._distances`` (64)                      wheelset distances per layout
 ``excitation.delays._unit_poles``                      Padé poles per order (``np.roots``)
 ``model.vehicle._table2`` (1)                          validating Table 2
@@ -27,8 +24,8 @@ cache                                                  what it saves
 ``dampers._base._cached_matrices`` (512)               a law's validated matrices
 ``dampers.passivity._cached_is_passive``               the exact passivity test per law
 ``dampers.passivity._field_names``                     dataclass field names per law class
-``comfort.batched.maxwell_batch``, ``reduced_batch``   the batch templates of ``nmv_many``
-``comfort.batched._pair_terms``, ``_half_cached``      index pairs and the weighting's halves
+``comfort.template.maxwell_batch``, ``reduced_batch``  the batch templates of ``nmv_many``
+``comfort.closed_form._pair_terms``, ``_half_cached``  index pairs and the weighting's halves
 ``comfort.batched._no_damper_model``                   the no-damper model per weighting
 ``Vehicle.description``, ``Vehicle.matrices``          per vehicle (``cached_property``;
                                                        they go with the vehicle)
@@ -52,8 +49,6 @@ CACHES = (
     ("ayd_ss.comfort.model", "_wab_modal"),
     ("ayd_ss.comfort.h2", "_terms"),
     ("ayd_ss.comfort.h2", "_filter_terms"),
-    ("ayd_ss.comfort.methods.exact", "_filter_poles"),
-    ("ayd_ss.comfort.methods.exact", "_pole_scale"),
     ("ayd_ss.comfort.plant", "_distances"),
     ("ayd_ss.excitation.delays", "_unit_poles"),
     ("ayd_ss.model.vehicle", "_table2"),
@@ -64,10 +59,10 @@ CACHES = (
     ("ayd_ss.dampers._base", "_cached_matrices"),
     ("ayd_ss.dampers.passivity", "_cached_is_passive"),
     ("ayd_ss.dampers.passivity", "_field_names"),
-    ("ayd_ss.comfort.batched", "maxwell_batch"),
-    ("ayd_ss.comfort.batched", "reduced_batch"),
-    ("ayd_ss.comfort.batched", "_pair_terms"),
-    ("ayd_ss.comfort.batched", "_half_cached"),
+    ("ayd_ss.comfort.template", "maxwell_batch"),
+    ("ayd_ss.comfort.template", "reduced_batch"),
+    ("ayd_ss.comfort.closed_form", "_pair_terms"),
+    ("ayd_ss.comfort.closed_form", "_half_cached"),
     ("ayd_ss.comfort.batched", "_no_damper_model"),
 )
 """(module, function) of every module-level cache."""

@@ -21,7 +21,7 @@ matrix ``G`` for all parameters:
 So ``G = 2 Q Y + 2 sum_jk D_jk Z_jk^T``: two Lyapunov equations and one Fréchet derivative
 per wheelset pair per point, whatever the number of parameters. The parameter derivatives
 of the vehicle are exact: the Maxwell damper's from the batch template
-(:meth:`ayd_ss.comfort.batched.MaxwellBatch.derivatives`), the suspension's by the exact
+(:meth:`ayd_ss.comfort.template.MaxwellBatch.derivatives`), the suspension's by the exact
 difference of the assembly (it is affine in each of :data:`AFFINE_FIELDS`).
 """
 
@@ -39,9 +39,11 @@ from ..dampers import Maxwell
 from ..model.parameters import VehicleParameters
 from ..model.vehicle import Vehicle
 from ..weighting.filters import WEIGHTINGS
-from .batched import as_layout, maxwell_batch
 from .model import Z95, _wab_modal, as_spectrum
 from .plant import REFERENCE_POINTS, Plant
+from .robust import WeightedChain
+from .robust import lyapunov_residual as _lyapunov_residual
+from .template import as_layout, maxwell_batch
 
 __all__ = ["AFFINE_FIELDS", "DAMPER_PARAMETERS", "Gradient", "nmv_gradient",
            "chain_gradient", "WeightedChain"]
@@ -132,11 +134,7 @@ def chain_gradient(A: np.ndarray, Bs: list[np.ndarray], c: np.ndarray, taus: np.
 
 
 def _residual(A, X, rhs):
-    res = np.linalg.norm(A @ X + X @ A.T + rhs)
-    scale = 2 * np.linalg.norm(A) * np.linalg.norm(X) + np.linalg.norm(rhs)
-    if res > 1e-8 * scale:
-        raise UnstableSystemError(f"Lyapunov solve of the gradient is inaccurate (relative "
-                                  f"residual {res / scale:.2e}): the chain is ill-conditioned")
+    _lyapunov_residual(A, X, rhs, "the gradient's chain")
 
 
 def _vehicle(template: Vehicle, params: VehicleParameters, k, c, alpha_deg) -> Vehicle:
@@ -199,74 +197,6 @@ def template_vehicle(vehicle, params, fname: str = "nmv_gradient") -> Vehicle:
         raise ValueError(f"vehicle={vehicle!r} is not allowed: expected an ayd_ss.Vehicle "
                          "(e.g. ayd_ss.load_vehicle('manchester'))")
     return vehicle
-
-
-class WeightedChain:
-    """The weighted comfort chain of one plant (model-spec section 5), point by point.
-
-    States: ``nw`` copies of the track shaping filter, the vehicle, ``Wab``; path ``j``
-    is white noise into copy ``j``, delayed by ``taus[j]``. The same chain as
-    :func:`ayd_ss.comfort.methods.exact.gramian_variances` (weighted output), built once
-    per plant so that each point and each parameter derivative is a few block writes.
-
-    Parameters
-    ----------
-    m : StateSpaceMatrices
-        Assembled vehicle (acceleration rows first).
-    npt : int
-        Number of points.
-    distances : array_like (nw,)
-        Wheelset distances behind the leading one (m).
-    speed : float
-        m/s.
-    spec : spectrum with ``shaping_matrices(speed)``
-    weighting : str
-    """
-
-    def __init__(self, m, npt, distances, speed, spec, weighting):
-        (Aw, Bw, Cw, _), _ = _wab_modal(weighting)
-        Ws, Wb, Wc, _ = (np.atleast_2d(np.asarray(x, dtype=float))
-                         for x in spec.shaping_matrices(speed))
-        nw = m.B.shape[1] // 2
-        nt, n, nwab = Ws.shape[0], m.A.shape[0], Aw.shape[0]
-        Cz = np.zeros((2 * nw, nw * nt))
-        for j in range(nw):
-            for cc in range(2):
-                Cz[cc * nw + j, j * nt:(j + 1) * nt] = Wc[cc]
-        N = nw * nt + n + nwab
-        self.tr = slice(0, nw * nt)
-        self.sv = slice(nw * nt, nw * nt + n)
-        self.sw = slice(nw * nt + n, N)
-        self.Cz, self.bw, self.m, self.npt = Cz, Bw[:, 0], m, npt
-        self.Bs = [np.concatenate([np.kron(np.eye(nw)[j], Wb[:, 0]), np.zeros(n + nwab)])
-                   for j in range(nw)]
-        self.c = np.zeros(N)
-        self.c[self.sw] = Cw[0]
-        self.taus = np.asarray(distances, dtype=float) / speed
-        base = np.zeros((N, N))
-        base[self.tr, self.tr] = np.kron(np.eye(nw), Ws)
-        base[self.sv, self.tr] = m.B @ Cz
-        base[self.sv, self.sv] = m.A
-        base[self.sw, self.sw] = Aw
-        self._base = base
-
-    def matrix(self, p: int) -> np.ndarray:
-        """The chain matrix of point ``p`` (its acceleration drives ``Wab``)."""
-        A = self._base.copy()
-        A[self.sw, self.tr] = np.outer(self.bw, self.m.D[p] @ self.Cz)
-        A[self.sw, self.sv] = np.outer(self.bw, self.m.C[p])
-        return A
-
-    def derivative(self, p, dA, dB, dCa, dDa) -> np.ndarray:
-        """``d matrix(p)`` for plant derivatives ``dA, dB, dCa, dDa`` (0.0 for none)."""
-        d = np.zeros_like(self._base)
-        if np.ndim(dB):
-            d[self.sv, self.tr] = dB @ self.Cz
-        d[self.sv, self.sv] = dA
-        if np.ndim(dDa):
-            d[self.sw, self.tr] = np.outer(self.bw, dDa[p] @ self.Cz)
-        d[self.sw, self.sv] = np.outer(self.bw, dCa[p])
-        return d
 
 
 def nmv_gradient(
@@ -367,7 +297,9 @@ def nmv_gradient(
     npt = len(names)
     rows = list(range(npt)) if points is None else point_rows(names, points)
     ders = _derivatives(template, params, k, c, alpha_deg, wrt, npt)
-    ch = WeightedChain(m, npt, plant.distances, speed, spec, weighting)
+    (Aw, Bw, Cw, _), _ = _wab_modal(weighting)
+    ch = WeightedChain(m.A, m.B, m.C, m.D, spec.shaping_matrices(speed)[:3], (Aw, Bw, Cw),
+                       plant.distances / speed)
     Bs, cw, taus = ch.Bs, ch.c, ch.taus
     var = np.empty(len(rows))
     dvar = np.empty((len(rows), len(wrt)))

@@ -21,6 +21,7 @@ and the factorisations that the methods share.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -40,6 +41,7 @@ from ..excitation.delays import PadeSettings
 from ..excitation.track import TrackSpectrum, track_spectrum
 from ..model.elements import VehicleDescription
 from ..model.vehicle import Vehicle
+from ..options import DEFAULT_POLICY, Policy, get_options
 from ..weighting.filters import WEIGHTINGS, wab_matrices
 from .formulas import Z95 as Z95
 from .formulas import nmv_from_rms as nmv_from_rms
@@ -279,13 +281,18 @@ class ComfortModel:
     weighting : str
         A parameter set of :data:`ayd_ss.weighting.filters.WEIGHTINGS` (EN 12299 by
         default).
-    cond_limit : float
+    cond_limit : float, optional
         Largest accepted condition number (1-norm) of the vehicle's eigenvector matrix
         for the closed-form path; above it, every speed uses the Gramian + ``expm`` path.
+        By default ``policy.cond_limit``.
+    policy : Policy, optional
+        The numerical thresholds (:mod:`ayd_ss.options`); by default the one in force
+        (:func:`ayd_ss.options.get_options`) when the model is built.
 
     Attributes
     ----------
     plant : Plant
+    policy : Policy
     point_names : list of str
     wab : tuple of ndarray
         ``(A, B, C, D)`` of the weighting filter.
@@ -297,17 +304,22 @@ class ComfortModel:
     """
 
     def __init__(self, vehicle: Vehicle | VehicleDescription | Plant, *,
-                 weighting: str = "en12299", cond_limit: float = 1e8) -> None:
+                 weighting: str = "en12299", cond_limit: float | None = None,
+                 policy: Policy | None = None) -> None:
         self.plant = plant = as_plant(vehicle)
         self.vehicle = vehicle if isinstance(vehicle, Vehicle) else None
-        self.cond_limit = positive("cond_limit", cond_limit)
+        policy = get_options() if policy is None else policy
+        if cond_limit is not None:
+            policy = dataclasses.replace(policy, cond_limit=positive("cond_limit", cond_limit))
+        self.policy = policy
+        self.cond_limit = policy.cond_limit
         self.weighting = one_of("weighting", weighting, WEIGHTINGS)
         self.point_names = list(plant.points)
         lam, V = np.linalg.eig(plant.A)
         check_stable(plant.A, "the vehicle", eigenvalues=lam)
-        _warn_if_stiff(lam)
+        _warn_if_stiff(lam, policy)
         self.wab, wab_modal = _wab_modal(weighting)
-        self._modal = _exact.modal_form(plant, lam, V, wab_modal, self.cond_limit)
+        self._modal = _exact.modal_form(plant, lam, V, wab_modal, policy)
 
     # the plant's parts, by their earlier names
     A = property(lambda self: self.plant.A)
@@ -476,18 +488,23 @@ def _physical(vw: np.ndarray, vu: np.ndarray) -> bool:
     return bool(0 < vw.min() and vw.max() < math.inf and 0 < vu.min() and vu.max() < math.inf)
 
 
-STIFF_RATE = 2e9  # above dampers.reduction.FAST_RATE: faster law states are residualised
-"""Largest ``|eigenvalue|`` of the vehicle (rad/s) above which the exact variances are
-reported as inaccurate (:class:`NumericalAccuracyWarning`)."""
+def __getattr__(name: str):
+    # the former module constant: now a field of ayd_ss.options.Policy
+    if name == "STIFF_RATE":
+        warnings.warn("ayd_ss.comfort.model.STIFF_RATE is deprecated: use "
+                      "ayd_ss.options.get_options().stiff_rate", DeprecationWarning,
+                      stacklevel=2)
+        return DEFAULT_POLICY.stiff_rate
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _warn_if_stiff(lam: np.ndarray) -> None:
+def _warn_if_stiff(lam: np.ndarray, policy: Policy) -> None:
     # Both exact routes (closed form and Gramian + expm) lose about 1e-14 x max|lambda|
     # relative accuracy when a law relaxes far faster than the vehicle moves: measured
     # 1.5e-7 at 1e8 rad/s, 1.7e-6 at 1e9 and 8.5e-5 at 1e10 (Maxwell k/c = 1e8 ... 1e10,
     # against frequency integration and the dashpot limit). Slow poles do no such harm.
     fastest = float(np.abs(lam).max())
-    if fastest > STIFF_RATE:
+    if fastest > policy.stiff_rate:
         warnings.warn(
             f"the vehicle has an eigenvalue of magnitude {fastest:.2e} rad/s: exact variances "
             f"are accurate to only about {1e-14 * fastest:.0e} relative; a law this stiff is "

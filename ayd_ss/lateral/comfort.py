@@ -33,9 +33,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import expm, solve_continuous_lyapunov
+from scipy.linalg import solve_continuous_lyapunov
 
 from .._validation import check_stable, one_of, positive
+from ..comfort.robust import WeightedChain
 from ..excitation.delays import PadeSettings
 from ..excitation.track import TrackSpectrum
 from ..weighting.wd import wd_matrices, wd_response
@@ -69,51 +70,17 @@ def lateral_spectrum(track: str | float | TrackSpectrum = "low") -> TrackSpectru
     return TrackSpectrum(A=positive("track", track, "rad m"), name="alignment")
 
 
-def _chain(veh: LateralVehicle, speed: float, spec: TrackSpectrum):
-    """``(A, [B_j], C_w, C_u)`` with one shaping-filter copy per wheelset, Wd per point."""
+def _chain(veh: LateralVehicle, speed: float, spec: TrackSpectrum) -> WeightedChain:
+    """The robust chain (one shaping-filter copy per wheelset, any number of wheelsets)
+    driven by the alignment ``eta`` only (the rate is not an input of the lateral model),
+    Wd per point."""
     Av, Bv, Cv, Dv = veh.matrices(speed)
-    Aw, Bw, Cw, _ = wd_matrices()
-    Af, Bf, Cf, _ = spec.shaping_matrices(speed)
-    npnt = len(POINTS)
-    nv, nw, nf = Av.shape[0], Aw.shape[0], Af.shape[0]
-    nwt = npnt * nw
-    n = nv + nwt + 4 * nf
-    A = np.zeros((n, n))
-    A[:nv, :nv] = Av
-    Cw_rows = np.zeros((npnt, n))
-    Cu_rows = np.zeros((npnt, n))
-    for p in range(npnt):
-        s = slice(nv + p * nw, nv + (p + 1) * nw)
-        A[s, :nv] = Bw @ Cv[p:p + 1]
-        A[s, s] = Aw
-        Cw_rows[p, s] = Cw[0]
-        Cu_rows[p, :nv] = Cv[p]
-    Bs = []
-    for j in range(4):
-        s = slice(nv + nwt + j * nf, nv + nwt + (j + 1) * nf)
-        A[s, s] = Af
-        eta = Cf[0:1]  # the alignment (the rate is not an input of the lateral model)
-        A[:nv, s] = Bv[:, j:j + 1] @ eta
-        for p in range(npnt):
-            sp = slice(nv + p * nw, nv + (p + 1) * nw)
-            A[sp, s] = Bw @ (Dv[p:p + 1, j:j + 1] @ eta)
-        b = np.zeros(n)
-        b[s] = Bf[:, 0]
-        Bs.append(b)
-    if np.any(Dv[:npnt]):
+    if np.any(Dv[:len(POINTS)]):
         raise AssertionError("carbody acceleration has a direct feed-through")  # by design
-    return A, Bs, Cw_rows, Cu_rows
-
-
-def _exact(A, Bs, C, taus):
-    Q = solve_continuous_lyapunov(A.T, -(C.T @ C))
-    Q = 0.5 * (Q + Q.T)
-    var = sum(float(b @ Q @ b) for b in Bs)
-    for j in range(4):
-        for k in range(j + 1, 4):
-            d = taus[k] - taus[j]
-            var += 2.0 * float(Bs[j] @ expm(A.T * d) @ Q @ Bs[k])
-    return var
+    Af, Bf, Cf, _ = spec.shaping_matrices(speed)
+    Aw, Bw, Cw, _ = wd_matrices()
+    return WeightedChain(Av, Bv, Cv, Dv, (Af, Bf, np.atleast_2d(Cf)[0:1]), (Aw, Bw, Cw),
+                         veh.params.delays(speed))
 
 
 def lateral_variances(vehicle: LateralVehicle, speed: float,
@@ -149,9 +116,9 @@ def lateral_variances(vehicle: LateralVehicle, speed: float,
     taus = vehicle.params.delays(speed)
     out = {}
     if method == "exact":
-        A, Bs, Cw, Cu = _chain(vehicle, speed, spec)
+        ch = _chain(vehicle, speed, spec)
         for p, name in enumerate(POINTS):
-            out[name] = (_exact(A, Bs, Cw[p:p + 1], taus), _exact(A, Bs, Cu[p:p + 1], taus))
+            out[name] = (ch.weighted(p), ch.unweighted(p))
         return out
     if method == "pade":
         return _pade_variances(vehicle, speed, spec, pade or PadeSettings())

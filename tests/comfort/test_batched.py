@@ -11,6 +11,7 @@ import pytest
 from ayd_ss import Vehicle, VehicleParameters, nmv, nmv_many
 from ayd_ss.comfort import batched
 from ayd_ss.comfort.batched import maxwell_batch, reduced_batch
+from ayd_ss.options import set_options
 
 POINTS3 = ("center", "front", "rear")
 
@@ -108,11 +109,11 @@ def test_broadcasting_and_threads():
     assert np.array_equal(one, two)
 
 
-def test_fallback_is_counted_and_agrees(monkeypatch):
+def test_fallback_is_counted_and_agrees():
     """Refuse the closed form everywhere: every configuration takes the robust path."""
     v, k, c, a = _draw(4, 4)
-    monkeypatch.setattr(batched, "COND_LIMIT", 0.0)
-    res = nmv_many(v, k, c, a, full=True)
+    with set_options(cond_limit=0.0):
+        res = nmv_many(v, k, c, a, full=True)
     assert res.n_fallback == 4 and res.fallback.all()
     ref = np.array([_ref(*x) for x in zip(v, k, c, a)])
     assert np.max(np.abs(res.values / ref - 1)) < 1e-9

@@ -19,6 +19,7 @@ from ayd_ss.comfort.indices import RIDE_INDICES
 from ayd_ss.comfort.model import ComfortModel
 from ayd_ss.excitation.fra import fra_spectrum
 from ayd_ss.model.layout import reference_description
+from ayd_ss.options import set_options
 
 WEIGHTINGS = ("en12299", RIDE_INDICES["wz"].weighting)  # NMV's and Sperling's
 TWO_MODES = Vehicle(carbody=Carbody(bending_modes=2),
@@ -71,11 +72,11 @@ def test_a_spectrum_without_the_closed_form_goes_to_the_robust_path():
     _check(g, TWO_MODES, k, c, a, speeds, track, WEIGHTINGS)
 
 
-def test_forced_fallback_agrees(monkeypatch):
+def test_forced_fallback_agrees():
     k, c, a = _draw(3, 3)
     speeds = np.array([20.0, 60.0])
-    monkeypatch.setattr(batched, "COND_LIMIT", 0.0)
-    g = grid_variances(None, speeds, k, c, a, weightings=("en12299",))
+    with set_options(cond_limit=0.0):
+        g = grid_variances(None, speeds, k, c, a, weightings=("en12299",))
     assert g.fallback.all()
     _check(g, Vehicle(), k, c, a, speeds, "low", ("en12299",))
 

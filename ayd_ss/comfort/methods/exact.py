@@ -19,27 +19,35 @@ elsewhere.
 
 from __future__ import annotations
 
-from functools import lru_cache
+import warnings
 from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.linalg as sla
 
-from ..h2 import delayed_variance_gramian, shaped_delayed_variances, shaped_paths
+from ...options import DEFAULT_POLICY, Policy
+from ..closed_form import track_ok, vehicle_ok
+from ..h2 import shaped_delayed_variances, shaped_paths
+from ..robust import WeightedChain
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..model import ComfortModel
 
 __all__ = ["modal_form", "closed_form_ok", "closed_form_variances", "gramian_variances",
-           "exact_variances",
-           "DESCRIPTION", "POLE_SEP"]
+           "exact_variances", "DESCRIPTION"]
 
 DESCRIPTION = ("exact delays: pole-residue closed form, Gramian + expm where it would be "
                "inaccurate (default)")
 
-POLE_SEP = 1e-3
-"""Relative distance below which two poles are too close for the residue form: its
-error grows like eps / sep^2 (measured: 1e-12 at 1e-3, 2e-11 at 1e-4, 2e-8 at 1e-5)."""
+
+
+def __getattr__(name: str):
+    # the former module constant: now a field of ayd_ss.options.Policy
+    if name == "POLE_SEP":
+        warnings.warn("ayd_ss.comfort.methods.exact.POLE_SEP is deprecated: use "
+                      "ayd_ss.options.get_options().pole_sep", DeprecationWarning, stacklevel=2)
+        return DEFAULT_POLICY.pole_sep
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _inverse(V: np.ndarray) -> np.ndarray | None:
@@ -53,7 +61,7 @@ def _inverse(V: np.ndarray) -> np.ndarray | None:
     return Vi if info == 0 else None
 
 
-def modal_form(plant, lam, V, wab_modal, cond_limit: float):
+def modal_form(plant, lam, V, wab_modal, policy: Policy):
     """Paths ``F_pj(s) = [Wab(s)] (V_z,pj(s) + s V_zd,pj(s))`` as ShapedPaths, or None.
 
     Parameters
@@ -63,16 +71,16 @@ def modal_form(plant, lam, V, wab_modal, cond_limit: float):
         Eigenvalues and eigenvectors of ``plant.A``.
     wab_modal : (mu, rw) or None
         Poles and residues of the weighting filter.
-    cond_limit : float
-        Largest accepted 1-norm condition number of ``V``.
+    policy : Policy
+        The acceptance thresholds (:func:`ayd_ss.comfort.closed_form.vehicle_ok`).
 
     Returns
     -------
     dict or None
-        ``{"paths": ShapedPaths, "npt": npoints}``; None when the closed form would be
-        inaccurate: an ill-conditioned (nearly defective) eigenvector matrix, a vehicle
-        pole on a ``Wab`` pole, or a direct feed-through of the rate inputs (``s V_zd``
-        would be improper).
+        ``{"paths": ShapedPaths, "npt": npoints, "lam", "mu", "policy"}``; None when the
+        closed form would be inaccurate: an ill-conditioned (nearly defective)
+        eigenvector matrix, a vehicle pole on a ``Wab`` pole, or a direct feed-through
+        of the rate inputs (``s V_zd`` would be improper).
     """
     if wab_modal is None:
         return None
@@ -85,10 +93,7 @@ def modal_form(plant, lam, V, wab_modal, cond_limit: float):
     if Vi is None:
         return None
     cond = np.abs(V).sum(axis=0).max() * np.abs(Vi).sum(axis=0).max()  # 1-norm
-    if not cond <= cond_limit:  # also refuses nan
-        return None
-    sep = np.abs(lam[:, None] - mu) / _pole_scale(mu.tobytes(), mu.dtype.str)
-    if sep.min() < POLE_SEP:
+    if not vehicle_ok(lam[None, :], np.array([cond]), (mu,), policy)[0]:
         return None
     ct_ = Ca @ V  # (npt, n)
     bt = Vi @ B  # (n, 2nw)
@@ -114,40 +119,15 @@ def modal_form(plant, lam, V, wab_modal, cond_limit: float):
     direct = np.zeros((2 * npt, nw))
     direct[npt:] = d
     paths = shaped_paths(poles, res, direct, np.concatenate([v_mirror * w_mirror, v_mirror]))
-    return {"paths": paths, "npt": npt}
-
-
-@lru_cache(maxsize=8)
-def _pole_scale(mu: bytes, dtype: str) -> np.ndarray:
-    """``max(|mu|, 1)`` of the weighting's poles ``mu`` (as bytes of ``dtype``), read-only."""
-    out = np.maximum(np.abs(np.frombuffer(mu, dtype)), 1.0)
-    out.flags.writeable = False
-    return out
+    return {"paths": paths, "npt": npt, "lam": lam, "mu": mu, "policy": policy}
 
 
 def _modal_ok(modal, a1, a2) -> np.ndarray:
-    """Per speed: each track-filter pole is far enough from the paths' poles."""
-    poles = modal["paths"].poles
-    a1 = np.asarray(a1, dtype=float)
-    a2 = np.asarray(a2, dtype=float)
-    wp3, scale, apart = _filter_poles(a1.tobytes() + a2.tobytes(), len(a1))
-    sep = np.abs(poles + wp3).min(axis=2) / scale
-    return (sep.min(axis=1) >= POLE_SEP) & apart
-
-
-@lru_cache(maxsize=64)
-def _filter_poles(key: bytes, nb: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """For the track-filter poles ``-a1, -a2`` concatenated in ``key``: ``[a1, a2]`` as
-    (b, 2, 1), ``max([a1, a2], 1)`` and whether the two are apart (cached per batch of
-    speeds, which a damper sweep repeats; read-only)."""
-    a1 = np.frombuffer(key, float, nb, 0)
-    a2 = np.frombuffer(key, float, nb, 8 * nb)
-    wp = np.array([a1, a2]).T  # (b, 2): the poles are -a1, -a2
-    out = (wp[:, :, None], np.maximum(wp, 1.0),
-           np.abs(a1 - a2) >= POLE_SEP * np.maximum(a1, a2))
-    for x in out:
-        x.flags.writeable = False
-    return out
+    """Per speed: the track-filter poles are far enough from the paths' poles and from
+    each other (:func:`ayd_ss.comfort.closed_form.track_ok`, the model's policy)."""
+    a1 = np.asarray(a1, dtype=float).reshape(1, -1)
+    a2 = np.asarray(a2, dtype=float).reshape(1, -1)
+    return track_ok(modal["lam"][None, :], (modal["mu"],), a1, a2, modal["policy"])[0]
 
 
 def closed_form_ok(model: ComfortModel, a1, a2) -> np.ndarray:
@@ -255,46 +235,11 @@ def gramian_variances(model: ComfortModel, speed: float, spectrum, taus, *,
         Av, Bin, Ca, Din = r.A, r.B, r.C, r.D
     else:
         Av, Bin, Ca, Din = plant.A, plant.B, plant.Ca, plant.Da
-    k = Wc.shape[0]
-    nw, n = plant.nw, Av.shape[0]
-    nt = Ws.shape[0]
     Aw, Bw, Cw, _ = model.wab
-    nwab = Aw.shape[0]
-    # x = [track copies (nw*nt), vehicle (n), Wab (nwab)]; copy j feeds wheelset j's inputs
-    # (input column c*nw + j carries shaping output c).
-    AT = np.kron(np.eye(nw), Ws)
-    Cz = np.zeros((k * nw, nw * nt))
-    for j in range(nw):
-        for c in range(k):
-            Cz[c * nw + j, j * nt:(j + 1) * nt] = Wc[c]
-    Bs = [np.concatenate([np.kron(np.eye(nw)[j], Wb_[:, 0]), np.zeros(n + nwab)])
-          for j in range(nw)]
-    taus = np.asarray(taus, dtype=float)
-    weighted, unweighted = [], []
-    N = nw * nt + n + nwab
-    sv = slice(nw * nt, nw * nt + n)
-    sw = slice(nw * nt + n, N)
-    A = np.zeros((N, N))
-    A[:nw * nt, :nw * nt] = AT
-    A[sv, :nw * nt] = Bin @ Cz
-    A[sv, sv] = Av
-    A[sw, sw] = Aw
-    keep = np.r_[0:nw * nt + n]
-    for p in range(Ca.shape[0]):
-        ca, da = Ca[p], Din[p]
-        A[sw, :nw * nt] = np.outer(Bw[:, 0], da @ Cz)
-        A[sw, sv] = np.outer(Bw[:, 0], ca)
-        cw = np.zeros(N)
-        cw[sw] = Cw[0]
-        weighted.append(delayed_variance_gramian(A, Bs, cw, taus, what="the comfort chain"))
-        cu = np.zeros(N)
-        cu[:nw * nt] = da @ Cz
-        cu[sv] = ca
-        # the unweighted output does not see the Wab states: drop them (stable anyway)
-        unweighted.append(delayed_variance_gramian(
-            A[np.ix_(keep, keep)], [b[keep] for b in Bs], cu[keep], taus,
-            what="the vehicle chain"))
-    return np.array(weighted), np.array(unweighted)
+    ch = WeightedChain(Av, Bin, Ca, Din, (Ws, Wb_, Wc), (Aw, Bw, Cw), taus)
+    points = range(Ca.shape[0])
+    return (np.array([ch.weighted(p) for p in points]),
+            np.array([ch.unweighted(p) for p in points]))
 
 
 def exact_variances(model: ComfortModel, speeds: np.ndarray, spectrum, *, pade=None):
