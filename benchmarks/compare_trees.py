@@ -11,6 +11,10 @@ called alternately in blocks of 100 calls, each with a new Maxwell damper (no ca
 at 300 km/h; the order of the two blocks alternates between rounds. Prints per tree the
 median, lower quartile and minimum of the thread CPU time of one call, the ratio of the
 medians (new / old) and the load average.
+
+Then the same for ``ayd_ss.nmv_many``: alternate calls of 2000 random configurations
+each (speeds 20-600 km/h), and the throughput (configurations per CPU second, from the
+median call) of each tree and its ratio (new / old).
 """
 
 from __future__ import annotations
@@ -66,6 +70,24 @@ def main() -> None:
         print(f"{tree}: median {np.median(a):.4f} ms, p25 {np.percentile(a, 25):.4f}, "
               f"min {a.min():.4f} (n={a.size})")
     print(f"new / old (medians): {np.median(times[1]) / np.median(times[0]):.3f}; "
+          f"load average {os.getloadavg()[0]:.2f}")
+    many_times: list[list[float]] = [[], []]
+    nb = 2000
+    for r in range(max(4, rounds // 3)):
+        v, k = rng.uniform(20, 600, nb), 10 ** rng.uniform(6, 8, nb)
+        c, a = 10 ** rng.uniform(4, 6, nb), rng.uniform(0, 30, nb)
+        for which in ((0, 1) if r % 2 == 0 else (1, 0)):
+            pkg, mods = loaded[which]
+            sys.modules.update(mods)
+            t0 = clock()
+            pkg.nmv_many(v, k, c, a)
+            many_times[which].append(clock() - t0)
+            for m in mods:
+                del sys.modules[m]
+    rate = [nb / np.median(t) for t in many_times]
+    for tree, x, t in zip(trees, rate, many_times):
+        print(f"{tree}: nmv_many {x:.0f} configurations/s (median of {len(t)} calls of {nb})")
+    print(f"nmv_many throughput new / old: {rate[1] / rate[0]:.3f}; "
           f"load average {os.getloadavg()[0]:.2f}")
 
 

@@ -55,17 +55,16 @@ def vehicle_ok(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy) -> np.nda
     return ok
 
 
-def track_ok(lam: np.ndarray, mus, a1: np.ndarray, a2: np.ndarray,
+def track_ok(poles: np.ndarray, a1: np.ndarray, a2: np.ndarray,
              policy: Policy) -> np.ndarray:
     """Per configuration and speed: the track filter's poles ``-a1, -a2`` are far enough
-    from the paths' poles (vehicle and weighting) and from each other.
+    from the paths' poles and from each other.
 
     Parameters
     ----------
-    lam : ndarray (b, n)
-        Vehicle poles (conjugates may be left out: they are at the same distance).
-    mus : sequence of ndarray
-        Poles of each weighting filter.
+    poles : ndarray (b, n) or (1, n)
+        The paths' poles: the vehicle's and the weighting filters' (conjugates may be
+        left out: they are at the same distance).
     a1, a2 : ndarray (b, s) or (1, s)
         Track filter coefficients (> 0) per configuration (or shared) and speed.
     policy : Policy
@@ -75,15 +74,9 @@ def track_ok(lam: np.ndarray, mus, a1: np.ndarray, a2: np.ndarray,
     ndarray of bool (b, s)
     """
     aa = np.stack([a1, a2], axis=-1)  # (b, s, 2)
-    scale = np.maximum(aa, 1.0)
-    lim = (policy.track_pole_sep * scale) ** 2
-    d2 = ((lam.real[:, None, None, :] + aa[..., None]) ** 2
-          + lam.imag[:, None, None, :] ** 2).min(axis=3)
-    ok = np.all(d2 >= lim, axis=2)
-    for mu in mus:
-        sep = np.abs(mu + aa[..., None]).min(axis=3) / scale
-        ok = ok & np.all(sep >= policy.track_pole_sep, axis=2)
-    return ok & (np.abs(a1 - a2) >= policy.pole_sep * np.maximum(a1, a2))
+    sep = np.abs(poles[:, None, None, :] + aa[..., None]).min(axis=3) / np.maximum(aa, 1.0)
+    return (sep.min(axis=2) >= policy.track_pole_sep) & (
+        np.abs(a1 - a2) >= policy.pole_sep * np.maximum(a1, a2))
 
 
 def closed_form_applies(spec) -> bool:
@@ -269,7 +262,8 @@ def stack_variances(t, A, Ca, g, a1, a2, taus, wab, policy: Policy):
     ex *= coef[:, :, None]
     prod = F[:, :, later][..., 2:] * F[:, :, earlier][..., :2]  # (b, p, term, 2)
     total += np.einsum("bpta,bat->bp", prod, ex)
-    ok &= track_ok(lam, (mu,), a1[:, None], a2[:, None], policy)[:, 0]
+    ok &= track_ok(np.concatenate([lam, np.broadcast_to(mu, (nb, len(mu)))], axis=1),
+                   a1[:, None], a2[:, None], policy)[:, 0]
     ok &= np.all(np.isfinite(total) & (total > 0), axis=1)
     return total, ok, is_stiff(lam, policy)
 
@@ -454,7 +448,9 @@ def grid_block(t, A, Ca, sp, g, a1, a2, terms, parts, policy: Policy):
         mirror_m = v_at(np.broadcast_to(-mu_h, (nb, len(mu_h)))) * W_neg_mu
         weighted[i] = total(v_neg * w_neg[:, None, None, :], rho_h * w_lam[:, None, None, :],
                             Vr * Wr[:, :, None, None], X_m, mirror_m, R_m)
-    ok = ok_v[:, None] & track_ok(lam_h, mus, a1[None, :], a2[None, :], policy)
+    poles = np.concatenate([lam_h, *(np.broadcast_to(mu, (nb, len(mu))) for mu in mus)],
+                           axis=1)
+    ok = ok_v[:, None] & track_ok(poles, a1[None, :], a2[None, :], policy)
     ok &= np.all(np.isfinite(unweighted) & (unweighted > 0), axis=2)
     ok &= np.all(np.isfinite(weighted) & (weighted > 0), axis=(0, 3))
     stiff = is_stiff(lam, policy)

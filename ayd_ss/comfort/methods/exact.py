@@ -26,7 +26,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from ...options import DEFAULT_POLICY, Policy
-from ..closed_form import track_ok, vehicle_ok
+from .. import closed_form as _cf
 from ..h2 import shaped_delayed_variances, shaped_paths
 from ..robust import WeightedChain
 
@@ -77,7 +77,7 @@ def modal_form(plant, lam, V, wab_modal, policy: Policy):
     Returns
     -------
     dict or None
-        ``{"paths": ShapedPaths, "npt": npoints, "lam", "mu", "policy"}``; None when the
+        ``{"paths": ShapedPaths, "npt": npoints, "poles", "policy"}``; None when the
         closed form would be inaccurate: an ill-conditioned (nearly defective)
         eigenvector matrix, a vehicle pole on a ``Wab`` pole, or a direct feed-through
         of the rate inputs (``s V_zd`` would be improper).
@@ -93,7 +93,7 @@ def modal_form(plant, lam, V, wab_modal, policy: Policy):
     if Vi is None:
         return None
     cond = np.abs(V).sum(axis=0).max() * np.abs(Vi).sum(axis=0).max()  # 1-norm
-    if not vehicle_ok(lam[None, :], np.array([cond]), (mu,), policy)[0]:
+    if not _cf.vehicle_ok(lam[None, :], np.array([cond]), (mu,), policy)[0]:
         return None
     ct_ = Ca @ V  # (npt, n)
     bt = Vi @ B  # (n, 2nw)
@@ -119,7 +119,7 @@ def modal_form(plant, lam, V, wab_modal, policy: Policy):
     direct = np.zeros((2 * npt, nw))
     direct[npt:] = d
     paths = shaped_paths(poles, res, direct, np.concatenate([v_mirror * w_mirror, v_mirror]))
-    return {"paths": paths, "npt": npt, "lam": lam, "mu": mu, "policy": policy}
+    return {"paths": paths, "npt": npt, "poles": poles[None, :], "policy": policy}
 
 
 def _modal_ok(modal, a1, a2) -> np.ndarray:
@@ -127,7 +127,7 @@ def _modal_ok(modal, a1, a2) -> np.ndarray:
     each other (:func:`ayd_ss.comfort.closed_form.track_ok`, the model's policy)."""
     a1 = np.asarray(a1, dtype=float).reshape(1, -1)
     a2 = np.asarray(a2, dtype=float).reshape(1, -1)
-    return track_ok(modal["lam"][None, :], (modal["mu"],), a1, a2, modal["policy"])[0]
+    return _cf.track_ok(modal["poles"], a1, a2, modal["policy"])[0]
 
 
 def closed_form_ok(model: ComfortModel, a1, a2) -> np.ndarray:

@@ -1,0 +1,82 @@
+"""``nmv``, ``nmv_many``, the design grid and ``sweep`` decide the closed form's acceptance
+by one pair of functions with the one policy object in force, and the options object
+validates and restores itself."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ayd_ss import nmv, nmv_many
+from ayd_ss.comfort import closed_form
+from ayd_ss.comfort.batched import grid_variances
+from ayd_ss.options import DEFAULT_POLICY, Policy, get_options, set_options
+from ayd_ss.studies.sweep import sweep
+
+
+@pytest.fixture
+def spy(monkeypatch):
+    """Record (function name, policy) of every acceptance decision."""
+    calls = []
+    for name in ("vehicle_ok", "track_ok"):
+        real = getattr(closed_form, name)
+
+        def wrapped(*args, _real=real, _name=name):
+            calls.append((_name, args[-1]))
+            return _real(*args)
+
+        monkeypatch.setattr(closed_form, name, wrapped)
+    return calls
+
+
+ENTRIES = {
+    "nmv": lambda: nmv(300.0, k=2e7, c=4e5),
+    "nmv_many": lambda: nmv_many([100.0, 300.0], k=[1e7, 3e7], c=5e5),
+    "grid": lambda: grid_variances(None, [30.0, 80.0], [1e7, 2e7], [5e5, 5e5],
+                                   np.radians([10.0, 20.0])),
+    "sweep": lambda: sweep(speed_kmh=[100.0, 200.0], k=[1e7], c=[5e5], alpha_deg=[10.0],
+                           jobs=1),
+}
+
+
+@pytest.mark.parametrize("entry", list(ENTRIES))
+def test_every_entry_reaches_the_acceptance_functions_with_the_policy_in_force(spy, entry):
+    with set_options(track_pole_sep=3e-4) as policy:  # a new instance, not the default
+        ENTRIES[entry]()
+    names = {n for n, _ in spy}
+    assert names == {"vehicle_ok", "track_ok"}, entry
+    assert all(p is policy for _, p in spy), entry
+
+
+def test_one_policy_changes_every_route():
+    """cond_limit = 0 refuses the closed form everywhere: the robust route gives the same
+    numbers (independent method: Gramian + expm)."""
+    fast = nmv_many([120.0, 250.0], k=[1e7, 4e7], c=[3e5, 8e5], full=True)
+    with set_options(cond_limit=0.0):
+        slow = nmv_many([120.0, 250.0], k=[1e7, 4e7], c=[3e5, 8e5], full=True)
+        one = nmv(120.0, k=1e7, c=3e5)
+    assert fast.n_fallback == 0 and slow.fallback.all()
+    np.testing.assert_allclose(slow.values, fast.values, rtol=1e-9)
+    assert one.points["C"].nmv == pytest.approx(fast.values[0, 0], rel=1e-9)
+
+
+def test_set_options_restores_and_validates():
+    before = get_options()
+    with set_options(chunk=7):
+        assert get_options().chunk == 7
+        with pytest.raises(ValueError, match=r"^pole_sep=-1 is not allowed"):
+            set_options(pole_sep=-1)
+        assert get_options().chunk == 7  # a refused change changes nothing
+    assert get_options() is before
+    with pytest.raises(ValueError, match=r"^option 'cond' is not allowed"):
+        set_options(cond=1.0)
+    with pytest.raises(ValueError, match=r"^chunk=0 is not allowed"):
+        Policy(chunk=0)
+    assert DEFAULT_POLICY == Policy()
+
+
+def test_former_module_constants_warn():
+    from ayd_ss.comfort import batched
+
+    with pytest.warns(DeprecationWarning, match="get_options"):
+        assert batched.COND_LIMIT == DEFAULT_POLICY.cond_limit
