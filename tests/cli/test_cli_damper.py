@@ -8,6 +8,8 @@ import pytest
 from ayd_ss.cli import main
 from ayd_ss.dampers import Zener, load_damper_file, read_damper_csv, save_damper_file
 
+from .conftest import fails as _fails
+
 ZENER_CSV = str(files("ayd_ss") / "data" / "synthetic_zener.csv")
 
 
@@ -16,16 +18,6 @@ def _json(capsys, argv):
     out, err = capsys.readouterr()
     assert err == ""
     return json.loads(out)
-
-
-def _fails(capsys, argv, pattern):
-    with pytest.raises(SystemExit) as info:
-        raise SystemExit(main(argv))
-    assert info.value.code == 2
-    out, err = capsys.readouterr()
-    lines = err.strip().splitlines()
-    assert len(lines) == 1 and pattern in lines[0], err
-    return lines[0]
 
 
 def test_damper_maxwell_equals_k_c(capsys):

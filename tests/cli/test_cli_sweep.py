@@ -10,17 +10,12 @@ from ayd_ss.cli.sweep import parse_list
 from ayd_ss.dampers import save_damper_file
 from ayd_ss.studies.sweep import load_sweep, sweep
 
+from .conftest import fails as _fails
+
 
 def _run(capsys, argv):
     assert main(argv) == 0, capsys.readouterr().err
     return capsys.readouterr()
-
-
-def _fails(capsys, argv, pattern):
-    assert main(argv) == 2
-    lines = capsys.readouterr().err.strip().splitlines()
-    assert len(lines) == 1 and pattern in lines[0], lines
-    return lines[0]
 
 
 def test_issue_example_writes_the_grid(capsys, tmp_path):

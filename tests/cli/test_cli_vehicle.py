@@ -9,22 +9,14 @@ from ayd_ss import Carbody, Vehicle, evaluate, load_vehicle, modal_analysis
 from ayd_ss.cli import main
 from ayd_ss.dampers import Maxwell
 
+from .conftest import fails as _fails
+
 
 def _out(capsys, argv):
     assert main(argv) == 0
     out, err = capsys.readouterr()
     assert err == ""
     return out
-
-
-def _fails(capsys, argv, pattern):
-    with pytest.raises(SystemExit) as info:
-        raise SystemExit(main(argv))
-    assert info.value.code == 2
-    _, err = capsys.readouterr()
-    lines = err.strip().splitlines()
-    assert len(lines) == 1 and pattern in lines[0] and "Traceback" not in err, err
-    return lines[0]
 
 
 def _template(capsys, tmp_path, edits=(), name=None):

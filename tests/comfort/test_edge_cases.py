@@ -25,12 +25,9 @@ from ayd_ss import (
     track_spectrum,
 )
 
+from .conftest import rel
+
 REF = VehicleParameters()
-
-
-def rel(a, b) -> float:
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    return float(np.max(np.abs(a - b) / np.abs(b)))
 
 
 def both(model, speed_kmh, **kw):

@@ -9,9 +9,7 @@ from ayd_ss.comfort.methods.exact import closed_form_variances, gramian_variance
 from ayd_ss.comfort.model import ComfortModel, as_spectrum
 from ayd_ss.dampers import Maxwell
 
-
-def _rel(a, b):
-    return float(np.max(np.abs(np.asarray(a) / np.asarray(b) - 1.0)))
+from .conftest import rel as _rel
 
 
 def test_a_warm_cache_gives_the_bits_of_a_cold_one():

@@ -12,14 +12,14 @@ import pytest
 from ayd_ss import Vehicle, VehicleParameters, nmv, nmv_gradient
 from ayd_ss.comfort.batched import maxwell_batch
 from ayd_ss.comfort.gradients import AFFINE_FIELDS, chain_gradient
-from ayd_ss.comfort.model import ComfortModel
+
+from ..conftest import point_nmv
 
 POINTS3 = ("center", "front", "rear")
 
 
 def _nmv(speed, k, c, a, params=None):
-    res = ComfortModel(Vehicle.from_paper(k, c, a, params=params)).nmv(speed)
-    return np.array([getattr(res, p) for p in POINTS3])
+    return point_nmv(Vehicle.from_paper(k, c, a, params=params), speed, POINTS3)
 
 
 def _central(f, x, h):

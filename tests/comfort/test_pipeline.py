@@ -22,6 +22,8 @@ from ayd_ss.excitation.delays import wheelset_delay_matrices
 from ayd_ss.excitation.track import TrackSpectrum, track_spectrum
 from ayd_ss.model.elements import Coordinate, Element, OutputPoint, VehicleDescription
 
+from .conftest import rel
+
 LOW = track_spectrum("low")
 POINT_XI = {"P1": 10.0, "C": 0.0, "P3": -4.0, "P4": -10.0}
 
@@ -58,11 +60,6 @@ SIX = rigid_vehicle([12.0, 0.0, -12.0], axles=2)  # 6 wheelsets
 @pytest.fixture(scope="module", params=[THREE, SIX], ids=["3 wheelsets", "6 wheelsets"])
 def model(request):
     return ComfortModel(request.param)
-
-
-def rel(a, b):
-    a, b = np.asarray(a), np.asarray(b)
-    return float(np.max(np.abs(a - b) / np.abs(b)))
 
 
 def test_plant_takes_wheelsets_and_points_from_the_description(model):

@@ -27,6 +27,8 @@ from ayd_ss import (
     Zener,
 )
 
+from .conftest import rel
+
 REF = VehicleParameters()
 
 
@@ -83,11 +85,6 @@ alpha = st.floats(0.0, math.pi / 2)
 def vehicles(draw) -> Vehicle:
     return Vehicle(draw(vehicle_parameters()), draw(passive_damper),
                    alpha_deg=math.degrees(draw(alpha)))
-
-
-def rel(a, b) -> float:
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    return float(np.max(np.abs(a - b) / np.abs(b)))
 
 
 # -- two independent variance algorithms ------------------------------------------------------

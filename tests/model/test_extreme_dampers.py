@@ -21,8 +21,10 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.optimize import linear_sum_assignment
 
-from ayd_ss import ComfortModel, Vehicle, modal_analysis
+from ayd_ss import Vehicle, modal_analysis
 from ayd_ss.dampers import KelvinVoigt, Maxwell
+
+from ..conftest import point_nmv
 
 BAND = 1e3  # rad/s: the vehicle's modes and the comfort band lie below
 W_COMFORT = 2 * np.pi * 100.0  # rad/s: above it the weighted response is negligible
@@ -113,8 +115,7 @@ def test_vehicle_eigenvalues_at_the_corners(k, c):
 
 
 def _nmv(damper, speed=300.0):
-    r = ComfortModel(Vehicle(damper=damper)).nmv(speed)
-    return np.array([r.center, r.front, r.rear])
+    return point_nmv(Vehicle(damper=damper), speed)
 
 
 def _check_nmv(k: float, c: float) -> None:
