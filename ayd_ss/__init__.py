@@ -1,152 +1,219 @@
 """ayd_ss: vertical ride comfort of railway vehicles with anti-yaw dampers.
 
-The data flow, one module per step:
-parameters -> bending -> dampers (constitutive laws) -> elements/layout (description)
--> assembly/vehicle -> modal; track, delays, filters -> chain -> comfort/psd -> studies
--> plots/CLI.
+The public names, by topic (``__all__`` lists them in this order):
+
+- **model**: the vehicle, its parameters, carbody, output points and modal analysis;
+- **dampers**: anti-yaw damper laws, passivity, fitting to rig data;
+- **excitation**: track spectra (ORE, FRA, tabulated, measured), profiles, Padé delays;
+- **weighting**: the EN 12299 / ISO / Sperling weightings and comfort scales;
+- **comfort**: NMV and the other ride indices of a vehicle, batched and differentiated,
+  in the frequency and the time domain, and of measured records;
+- **lateral**: the lateral model and its critical (hunting) speed;
+- **studies**: sweeps, design maps, optima and the report;
+- **io**: reading and writing vehicle, damper, track and acceleration files;
+- **errors**: the exceptions and warnings the toolkit raises.
+
+Everything else lives in its subpackage (``ayd_ss.comfort.batched`` ...). A name that
+left this namespace still resolves here for a while, with a ``DeprecationWarning`` that
+says where it went.
 """
 
-from ._validation import ConvergenceError as ConvergenceError
-from ._validation import NumericalAccuracyWarning as NumericalAccuracyWarning
-from ._validation import UnstableSystemError as UnstableSystemError
+from __future__ import annotations
+
+import importlib
+import warnings
+
 from ._version import __version__ as __version__
-from .comfort.chain import comfort_chain as comfort_chain
-from .comfort.chain import track_transfer as track_transfer
-from .comfort.model import ComfortModel as ComfortModel
-from .comfort.model import NMVResult as NMVResult
-from .comfort.model import PointComfort as PointComfort
-from .comfort.model import comfort_class as comfort_class
-from .comfort.model import evaluate as evaluate
-from .comfort.model import nmv as nmv
-from .comfort.psd import acceleration_psd as acceleration_psd
-from .comfort.simulate import PointSimulation as PointSimulation
-from .comfort.simulate import SimulationResult as SimulationResult
-from .comfort.simulate import simulate_comfort as simulate_comfort
-from .dampers import DamperModel as DamperModel
-from .dampers import GeneralizedMaxwell as GeneralizedMaxwell
-from .dampers import InerterSpringDamper as InerterSpringDamper
-from .dampers import KelvinVoigt as KelvinVoigt
-from .dampers import Maxwell as Maxwell
-from .dampers import MaxwellBushing as MaxwellBushing
-from .dampers import PassivityWarning as PassivityWarning
-from .dampers import StiffLawError as StiffLawError
-from .dampers import Zener as Zener
-from .dampers import check_passivity as check_passivity
-from .dampers import damper_from_params as damper_from_params
-from .dampers import fit_damper as fit_damper
-from .dampers import is_passive as is_passive
-from .dampers import load_damper_file as load_damper_file
-from .dampers import read_damper_csv as read_damper_csv
-from .dampers import save_damper_file as save_damper_file
-from .dampers.fitting import sample_data_path as sample_data_path
-from .dampers.fitting import save_fit as save_fit
-from .excitation.delays import PadeSettings as PadeSettings
-from .excitation.delays import auto_sections as auto_sections
-from .excitation.delays import delay_block as delay_block
-from .excitation.delays import phase_error as phase_error
-from .excitation.delays import wheelset_delay_matrices as wheelset_delay_matrices
-from .excitation.delays import wheelset_delays as wheelset_delays
-from .excitation.profiles import TrackProfile as TrackProfile
-from .excitation.profiles import track_profile as track_profile
-from .excitation.track import TRACK_QUALITY as TRACK_QUALITY
-from .excitation.track import TrackSpectrum as TrackSpectrum
-from .excitation.track import track_spectrum as track_spectrum
-from .io.signals import AccelerationRecord as AccelerationRecord
-from .io.signals import read_acceleration_csv as read_acceleration_csv
-from .lateral import CriticalSpeed as CriticalSpeed
-from .lateral import LateralParameters as LateralParameters
-from .lateral import LateralVehicle as LateralVehicle
-from .lateral import critical_speed as critical_speed
-from .lateral import lateral_parameters_from_mapping as lateral_parameters_from_mapping
-from .model.bending import BendingMode as BendingMode
-from .model.bending import bending_mode as bending_mode
-from .model.elements import Coordinate as Coordinate
-from .model.elements import Element as Element
-from .model.elements import OutputPoint as OutputPoint
-from .model.elements import VehicleDescription as VehicleDescription
-from .model.modal import ModalResult as ModalResult
-from .model.modal import modal_analysis as modal_analysis
-from .model.parameters import VehicleParameters as VehicleParameters
-from .model.vehicle import Vehicle as Vehicle
-from .model.vehicle import vehicle_system as vehicle_system
-from .studies.design_map import best_design as best_design
-from .studies.design_map import design_map as design_map
-from .studies.optimum import OptimalDamping as OptimalDamping
-from .studies.optimum import Table3 as Table3
-from .studies.optimum import optimal_damping as optimal_damping
-from .studies.optimum import table3 as table3
-from .studies.report import ReportSettings as ReportSettings
-from .studies.report import build_report as build_report
-from .studies.sweep import Execution as Execution
-from .studies.sweep import SweepSpec as SweepSpec
-from .studies.sweep import load_sweep as load_sweep
-from .studies.sweep import open_sweep as open_sweep
-from .studies.sweep import run_sweep as run_sweep
-from .studies.sweep import save_sweep as save_sweep
-from .studies.sweep import sweep as sweep
-from .weighting.en12299 import comfort_from_acceleration as comfort_from_acceleration
-from .weighting.en12299 import continuous_comfort as continuous_comfort
-from .weighting.en12299 import digital_wab_response as digital_wab_response
-from .weighting.en12299 import standard_nmv as standard_nmv
-from .weighting.en12299 import weight_acceleration as weight_acceleration
-from .weighting.filters import EN12299_WB as EN12299_WB
-from .weighting.filters import ISO8041_WB as ISO8041_WB
-from .weighting.filters import WEIGHTINGS as WEIGHTINGS
-from .weighting.filters import wa as wa
-from .weighting.filters import wab as wab
-from .weighting.filters import wab_matrices as wab_matrices
-from .weighting.filters import wb as wb
-from .weighting.filters import weighting_response as weighting_response
 
 # isort: split
-# ride indices and track inputs (issue 14)
-from .comfort.indices import RIDE_INDICES as RIDE_INDICES
-from .comfort.indices import IndexResult as IndexResult
-from .comfort.indices import plot_weightings as plot_weightings
-from .comfort.indices import ride_index as ride_index
-from .excitation.catalogue import parse_track as parse_track
-from .excitation.catalogue import plot_track_spectra as plot_track_spectra
-from .excitation.fra import FRASpectrum as FRASpectrum
-from .excitation.fra import fra_spectrum as fra_spectrum
-from .excitation.measured import measured_spectrum as measured_spectrum
-from .excitation.measured import read_profile_csv as read_profile_csv
-from .excitation.tabulated import TabulatedSpectrum as TabulatedSpectrum
-from .excitation.tabulated import fit_track_psd as fit_track_psd
-from .excitation.tabulated import read_psd_csv as read_psd_csv
-from .weighting.filters import ISO2631_WK as ISO2631_WK
-from .weighting.filters import SPERLING_BS as SPERLING_BS
-from .weighting.filters import RationalWeighting as RationalWeighting
-from .weighting.scales import ComfortScale as ComfortScale
-from .weighting.sperling import SperlingScale as SperlingScale
+# -- model -----------------------------------------------------------------------------------
+from .model.bending import BendingMode, Carbody, bending_mode
+from .model.elements import Coordinate, Element, OutputPoint, VehicleDescription
+from .model.layout import Point
+from .model.modal import ModalResult, modal_analysis
+from .model.parameters import VehicleParameters
+from .model.vehicle import Vehicle
 
 # isort: split
-# comfort pipeline (issue 12)
-from ._units import kmh_to_ms as kmh_to_ms
-from .comfort.caches import clear_caches as clear_caches
-from .comfort.methods import METHODS as METHODS
-from .comfort.model import nmv_from_rms as nmv_from_rms
-from .comfort.plant import Plant as Plant
+# -- dampers ---------------------------------------------------------------------------------
+from .dampers import (
+    DamperModel,
+    GeneralizedMaxwell,
+    InerterSpringDamper,
+    KelvinVoigt,
+    Maxwell,
+    MaxwellBushing,
+    Zener,
+    check_passivity,
+    damper_from_params,
+    fit_damper,
+    is_passive,
+)
 
 # isort: split
-# vehicle files, carbody models and output points (issue 12)
-from .model.bending import Carbody as Carbody
-from .model.layout import Point as Point
-from .model.vehicle_file import data_path as data_path
-from .model.vehicle_file import load_vehicle as load_vehicle
-from .model.vehicle_file import save_vehicle as save_vehicle
+# -- excitation ------------------------------------------------------------------------------
+from .excitation.catalogue import parse_track, plot_track_spectra
+from .excitation.delays import PadeSettings
+from .excitation.fra import FRASpectrum, fra_spectrum
+from .excitation.measured import measured_spectrum
+from .excitation.profiles import TrackProfile, track_profile
+from .excitation.tabulated import TabulatedSpectrum, fit_track_psd
+from .excitation.track import TRACK_QUALITY, TrackSpectrum, track_spectrum
 
 # isort: split
-# batched evaluation, gradients, multi-parameter design (issue 15)
-from .comfort.batched import BatchResult as BatchResult
-from .comfort.batched import GridVariances as GridVariances
-from .comfort.batched import grid_variances as grid_variances
-from .comfort.batched import nmv_many as nmv_many
-from .comfort.gradients import Gradient as Gradient
-from .comfort.gradients import nmv_gradient as nmv_gradient
-from .studies.design_optimum import DesignOptimum as DesignOptimum
-from .studies.design_optimum import optimal_design as optimal_design
+# -- weighting -------------------------------------------------------------------------------
+from .weighting.filters import (
+    EN12299_WB,
+    ISO2631_WK,
+    ISO8041_WB,
+    SPERLING_BS,
+    WEIGHTINGS,
+    RationalWeighting,
+    wa,
+    wab,
+    wb,
+    weighting_response,
+)
+from .weighting.scales import ComfortScale
+from .weighting.sperling import SperlingScale
 
 # isort: split
-# ride indices of measured records (issue 14)
-from .weighting.en12299 import RecordIndex as RecordIndex
-from .weighting.en12299 import index_from_acceleration as index_from_acceleration
+# -- comfort ---------------------------------------------------------------------------------
+from ._units import kmh_to_ms
+from .comfort.batched import BatchResult, nmv_many
+from .comfort.caches import clear_caches
+from .comfort.chain import comfort_chain, track_transfer
+from .comfort.gradients import Gradient, nmv_gradient
+from .comfort.indices import RIDE_INDICES, IndexResult, plot_weightings, ride_index
+from .comfort.methods import METHODS
+from .comfort.model import (
+    ComfortModel,
+    NMVResult,
+    PointComfort,
+    comfort_class,
+    evaluate,
+    nmv,
+    nmv_from_rms,
+)
+from .comfort.plant import Plant
+from .comfort.psd import acceleration_psd
+from .comfort.simulate import PointSimulation, SimulationResult, simulate_comfort
+from .weighting.en12299 import (
+    RecordIndex,
+    comfort_from_acceleration,
+    continuous_comfort,
+    digital_wab_response,
+    index_from_acceleration,
+    standard_nmv,
+    weight_acceleration,
+)
+
+# isort: split
+# -- lateral ---------------------------------------------------------------------------------
+from .lateral import (
+    CriticalSpeed,
+    LateralParameters,
+    LateralVehicle,
+    critical_speed,
+    lateral_parameters_from_mapping,
+)
+
+# isort: split
+# -- studies ---------------------------------------------------------------------------------
+from .studies.design_map import best_design, design_map
+from .studies.design_optimum import DesignOptimum, optimal_design
+from .studies.optimum import OptimalDamping, Table3, optimal_damping, table3
+from .studies.report import ReportSettings, build_report
+from .studies.sweep import (
+    Execution,
+    SweepSpec,
+    load_sweep,
+    open_sweep,
+    run_sweep,
+    save_sweep,
+    sweep,
+)
+
+# isort: split
+# -- io --------------------------------------------------------------------------------------
+from .dampers import load_damper_file, read_damper_csv, save_damper_file
+from .dampers.fitting import sample_data_path, save_fit
+from .excitation.measured import read_profile_csv
+from .excitation.tabulated import read_psd_csv
+from .io.signals import AccelerationRecord, read_acceleration_csv
+from .model.vehicle_file import data_path, load_vehicle, save_vehicle
+
+# isort: split
+# -- errors ----------------------------------------------------------------------------------
+from ._validation import ConvergenceError, NumericalAccuracyWarning, UnstableSystemError
+from .dampers import PassivityWarning, StiffLawError
+
+__all__ = [
+    "__version__",
+    # model
+    "Vehicle", "VehicleParameters", "Carbody", "BendingMode", "bending_mode", "Point",
+    "VehicleDescription", "Coordinate", "Element", "OutputPoint", "ModalResult",
+    "modal_analysis",
+    # dampers
+    "DamperModel", "Maxwell", "KelvinVoigt", "Zener", "MaxwellBushing", "GeneralizedMaxwell",
+    "InerterSpringDamper", "damper_from_params", "check_passivity", "is_passive", "fit_damper",
+    # excitation
+    "TrackSpectrum", "track_spectrum", "TRACK_QUALITY", "FRASpectrum", "fra_spectrum",
+    "TabulatedSpectrum", "fit_track_psd", "measured_spectrum", "parse_track",
+    "plot_track_spectra", "TrackProfile", "track_profile", "PadeSettings",
+    # weighting
+    "WEIGHTINGS", "RationalWeighting", "EN12299_WB", "ISO8041_WB", "ISO2631_WK", "SPERLING_BS",
+    "wa", "wb", "wab", "weighting_response", "ComfortScale", "SperlingScale",
+    # comfort: of a vehicle model
+    "nmv", "evaluate", "ride_index", "nmv_many", "nmv_gradient", "ComfortModel", "Plant",
+    "METHODS", "RIDE_INDICES", "NMVResult", "PointComfort", "IndexResult", "BatchResult",
+    "Gradient", "comfort_class", "nmv_from_rms", "kmh_to_ms", "comfort_chain",
+    "track_transfer", "acceleration_psd", "plot_weightings", "clear_caches",
+    # comfort: in the time domain and of measured records
+    "simulate_comfort", "SimulationResult", "PointSimulation", "comfort_from_acceleration",
+    "index_from_acceleration", "RecordIndex", "weight_acceleration", "digital_wab_response",
+    "standard_nmv", "continuous_comfort",
+    # lateral
+    "LateralVehicle", "LateralParameters", "CriticalSpeed", "critical_speed",
+    "lateral_parameters_from_mapping",
+    # studies
+    "sweep", "run_sweep", "SweepSpec", "Execution", "load_sweep", "open_sweep", "save_sweep",
+    "design_map", "best_design", "optimal_damping", "OptimalDamping", "table3", "Table3",
+    "optimal_design", "DesignOptimum", "build_report", "ReportSettings",
+    # io
+    "load_vehicle", "save_vehicle", "data_path", "read_acceleration_csv", "AccelerationRecord",
+    "read_psd_csv", "read_profile_csv", "read_damper_csv", "load_damper_file",
+    "save_damper_file", "save_fit", "sample_data_path",
+    # errors
+    "ConvergenceError", "UnstableSystemError", "NumericalAccuracyWarning", "PassivityWarning",
+    "StiffLawError",
+]
+
+# Names that left this namespace: name -> (module that defines it, why it left). Each still
+# resolves, once per access with a DeprecationWarning naming its module.
+_DEPRECATED = {
+    "vehicle_system": ("ayd_ss.model.vehicle", "use Vehicle.from_paper(k, c, alpha_deg).system()"),
+    "grid_variances": ("ayd_ss.comfort.batched",
+                       "an SI kernel (speeds in m/s, angles in radians); use nmv_many or sweep"),
+    "GridVariances": ("ayd_ss.comfort.batched", "the result of grid_variances"),
+    "wab_matrices": ("ayd_ss.weighting.filters", "a numpy kernel of wab; use wab"),
+    "delay_block": ("ayd_ss.excitation.delays", "an SI kernel (delay in s)"),
+    "wheelset_delays": ("ayd_ss.excitation.delays", "an SI kernel (delays in s)"),
+    "wheelset_delay_matrices": ("ayd_ss.excitation.delays", "a numpy SI kernel (delays in s)"),
+    "auto_sections": ("ayd_ss.excitation.delays", "a Padé building block"),
+    "phase_error": ("ayd_ss.excitation.delays", "a Padé building block"),
+}
+
+
+def __getattr__(name: str):
+    try:
+        module, why = _DEPRECATED[name]
+    except KeyError:
+        raise AttributeError(f"module 'ayd_ss' has no attribute {name!r}") from None
+    warnings.warn(f"ayd_ss.{name} is deprecated and will be removed from the top-level "
+                  f"namespace: {why}; import it from {module}", DeprecationWarning, stacklevel=2)
+    return getattr(importlib.import_module(module), name)
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) - set(_DEPRECATED))

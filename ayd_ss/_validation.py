@@ -115,3 +115,12 @@ def check_stable(A: np.ndarray, what: str, *, eigenvalues: np.ndarray | None = N
             f"{what} is not asymptotically stable: eigenvalue {worst.real:.6g}"
             f"{worst.imag:+.6g}j has a non-negative real part"
         )
+
+
+def warn_deprecated(name: str, instead: str) -> None:
+    """Warn that the public name ``name`` is deprecated (a ``DeprecationWarning`` pointing at
+    the caller's line) and say what to use ``instead``."""
+    import warnings
+
+    warnings.warn(f"{name} is deprecated and will be removed: {instead}", DeprecationWarning,
+                  stacklevel=3)

@@ -59,7 +59,7 @@ def _simulate(veh, args: argparse.Namespace):
                        "vehicle with Maxwell anti-yaw dampers (or none); expected no --vehicle "
                        "and --k/--c/--no-ayd")
     kc = dict(k=veh.damper.k, c=veh.damper.c) if veh.damper is not None else {}
-    return simulate_comfort(args.speed, alpha_deg=veh.alpha_deg, anti_yaw=veh.has_anti_yaw,
+    return simulate_comfort(args.speed, alpha_deg=veh.alpha_deg, anti_yaw=veh.damper is not None,
                             **kc, **common)
 
 

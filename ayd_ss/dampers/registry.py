@@ -20,7 +20,7 @@ from .maxwell import Maxwell
 from .zener import Zener
 
 __all__ = ["DAMPER_MODELS", "ALIASES", "damper_class", "damper_from_params", "damper_label",
-           "load_damper_file", "save_damper_file", "parameter_names"]
+           "load_damper_file", "save_damper_file"]
 
 DAMPER_MODELS: dict[str, type[DamperModel]] = {
     cls.kind: cls
@@ -55,7 +55,11 @@ def damper_class(name: str) -> type[DamperModel]:
 
 
 def parameter_names(name: str) -> list[str]:
-    """Parameter keys of a model; for ``generalized_maxwell`` they read ``k0, k1, c1, ...``."""
+    """Deprecated. Parameter keys of a model; for ``generalized_maxwell`` ``k0, k1, c1, ...``."""
+    from .._validation import warn_deprecated
+
+    warn_deprecated("ayd_ss.dampers.registry.parameter_names",
+                    "use dataclasses.fields(damper_class(name))")
     cls = damper_class(name)
     if cls is GeneralizedMaxwell:
         return ["k0", "k1", "c1", "k2", "c2", "..."]

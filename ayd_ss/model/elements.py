@@ -194,6 +194,10 @@ class VehicleDescription:
         return [c.name for c in self.coordinates]
 
     def element(self, name: str) -> Element:
+        """Deprecated: the element called ``name`` (``KeyError`` if there is none)."""
+        from .._validation import warn_deprecated
+
+        warn_deprecated("VehicleDescription.element", "search VehicleDescription.elements")
         for e in self.elements:
             if e.name == name:
                 return e

@@ -207,6 +207,10 @@ class Vehicle:
 
     @property
     def has_anti_yaw(self) -> bool:
+        """Deprecated: ``damper is not None``."""
+        from .._validation import warn_deprecated
+
+        warn_deprecated("Vehicle.has_anti_yaw", "use Vehicle.damper is not None")
         return self.damper is not None
 
     def summary(self) -> dict:
