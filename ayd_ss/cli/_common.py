@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import sys
 
 __all__ = ["CliError", "OneLineParser", "finite_float", "add_vehicle_options", "vehicle_from_args",
@@ -15,8 +16,34 @@ class CliError(Exception):
     """A user error: printed as one line on stderr, exit code 2."""
 
 
+# A negative number in any notation argparse's own pattern (``-3``, ``-.5``) misses:
+# ``-1e7``, ``-2.5E-3``, ``-inf``. Such a word is a value (refused later with its range),
+# not an unknown option.
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$",
+                              re.IGNORECASE)
+
+# Damper values beyond these bounds are not a damper but a typing error: at k = 1e20 N/m
+# the spring is rigid to double precision (its compliance is 1e-13 of the primary
+# suspension's), at c = 1e12 N s/m the damper locks the bogie to the carbody (1e6 times a
+# real anti-yaw damper); far beyond them the vehicle's matrices lose its slow modes to
+# rounding, which would be reported as an instability.
+K_MAX, C_MAX = 1e20, 1e12
+
+# ``--track A``: the ORE coefficients are 4.03e-7 (high quality) and 1.08e-6 rad m (low);
+# NMV scales with sqrt(A), so these bounds span any real track and then some.
+TRACK_A_RANGE = (1e-10, 1e-4)
+
+
 class OneLineParser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are one line on stderr and exit code 2."""
+    """ArgumentParser whose errors are one line on stderr and exit code 2.
+
+    A negative number such as ``-1e7`` is read as the value of the option before it (and
+    then refused by its range check), not as an unknown option.
+    """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
 
     def error(self, message: str):  # type: ignore[override]
         sys.stderr.write(f"{self.prog}: error: {message}\n")
@@ -54,9 +81,15 @@ def track_arg(text: str):
     from ..excitation.catalogue import parse_track
 
     try:
-        return parse_track(text)
+        track = parse_track(text)
     except (ValueError, OSError) as exc:
         raise argparse.ArgumentTypeError(str(exc).splitlines()[0]) from None
+    lo, hi = TRACK_A_RANGE
+    if isinstance(track, float) and not lo <= track <= hi:
+        raise argparse.ArgumentTypeError(
+            f"track={text!r} is not allowed: expected a value of A in [{lo:g}, {hi:g}] rad m "
+            "(ORE: high 4.03e-7, low 1.08e-6), low, high, fra1 ... fra6 or FILE.csv")
+    return track
 
 
 def add_speed_option(p: argparse.ArgumentParser,
@@ -212,10 +245,10 @@ def damper_from_args(args: argparse.Namespace, base=None):
     if isinstance(base, Maxwell):  # --k or --c alone changes one value of the file's damper
         k = k if "--k" in given else base.k
         c = c if "--c" in given else base.c
-    if k < 0:
-        raise CliError(f"--k={k:g} is not allowed: expected a stiffness > 0 N/m")
-    if c < 0:
-        raise CliError(f"--c={c:g} is not allowed: expected a damping > 0 N s/m")
+    if not 0 < k <= K_MAX:
+        raise CliError(f"--k={k:g} is not allowed: expected a stiffness in (0, {K_MAX:g}] N/m")
+    if not 0 < c <= C_MAX:
+        raise CliError(f"--c={c:g} is not allowed: expected a damping in (0, {C_MAX:g}] N s/m")
     try:
         return Maxwell(k=k, c=c)
     except ValueError as exc:

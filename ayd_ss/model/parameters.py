@@ -5,9 +5,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields, replace
 
-from .._validation import as_float, nonnegative, positive
+from .._validation import as_float, in_range, positive
 
-__all__ = ["VehicleParameters", "GRAVITY"]
+__all__ = ["VehicleParameters", "GRAVITY", "PARAMETER_RANGES"]
 
 GRAVITY = 9.81
 """Standard gravity used by the static-deflection helpers, m/s^2."""
@@ -24,6 +24,19 @@ def delays_behind_leading(positions, speed: float) -> tuple[float, ...]:
     at ``speed`` (m/s, > 0)."""
     v = positive("speed", speed, "m/s")
     return tuple((positions[0] - x) / v for x in positions)
+
+
+PARAMETER_RANGES: dict[str, tuple[float, float, str]] = {
+    "mc": (1e3, 2e5, "kg"), "Jc": (1e3, 1e8, "kg m^2"),
+    "mb": (1e2, 5e4, "kg"), "Jb": (10.0, 1e5, "kg m^2"),
+    "EI": (1e8, 1e17, "N m^2"), "Lc": (5.0, 50.0, "m"),
+    "ac": (0.5, 25.0, "m"), "ab": (0.3, 3.0, "m"), "h": (0.0, 5.0, "m"), "b": (0.0, 10.0, "m"),
+    "k_secondary_bogie": (1e4, 1e8, "N/m"), "c_secondary_bogie": (0.0, 1e6, "N s/m"),
+    "k_primary_bogie": (1e5, 1e9, "N/m"), "c_primary_bogie": (0.0, 1e6, "N s/m"),
+    "mm": (1e2, 1e6, "kg"), "km": (1e4, 1e15, "N/m"), "cm": (0.0, 1e7, "N s/m"),
+}
+"""Allowed closed range ``(lo, hi, unit)`` of each :class:`VehicleParameters` field, SI
+(the table in its Notes says why each is as wide as it is)."""
 
 
 @dataclass(frozen=True)
@@ -61,6 +74,40 @@ class VehicleParameters:
     cm : float
         Bending modal damping (N s/m); structural damping, given.
 
+    Notes
+    -----
+    Allowed ranges (:data:`PARAMETER_RANGES`), closed intervals, wide enough for any
+    railway vehicle and narrow enough to refuse a typing error:
+
+    =====================  ==================  ==============================================
+    field                  range               why
+    =====================  ==================  ==============================================
+    ``mc``                 1e3 .. 2e5 kg       light rail module (a few t) to a heavy
+                                               locomotive body (about 120 t)
+    ``Jc``                 1e3 .. 1e8 kg m^2   ``mc Lc^2 / 12`` over those masses and lengths
+    ``mb``                 1e2 .. 5e4 kg       tram bogie frame to a three-axle locomotive
+                                               bogie with its motors
+    ``Jb``                 10 .. 1e5 kg m^2    ``mb x`` (half wheelbase)^2 over those bogies
+    ``EI``                 1e8 .. 1e17 N m^2   1e8: first bending mode of a 26 m, 34 t car at
+                                               1.4 Hz (real cars: 7-12 Hz); 1e17: far into the
+                                               rigid limit (1e15 puts mode 1 at 8 kHz)
+    ``Lc``                 5 .. 50 m           short tram module to an articulated double deck
+    ``ac``                 0.5 .. 25 m         (and ``ab < ac``, ``ac + ab <= Lc/2``)
+    ``ab``                 0.3 .. 3 m          bogie wheelbases of 0.6 .. 6 m (real: 1.8-3.5)
+    ``h``                  0 .. 5 m            (and ``h <= Lc``) below the carbody's fibre
+    ``b``                  0 .. 10 m           exclusive of 0 (and ``b < ac``,
+                                               ``ac + b <= Lc/2``)
+    ``k_secondary_bogie``  1e4 .. 1e8 N/m      air springs (0.3 MN/m each) to stiff steel
+                                               locomotive springs, with margin
+    ``c_secondary_bogie``  0 .. 1e6 N s/m      undamped to ten times a stiff damper
+    ``k_primary_bogie``    1e5 .. 1e9 N/m      soft passenger to stiff freight axleboxes
+    ``c_primary_bogie``    0 .. 1e6 N s/m      undamped to ten times a stiff damper
+    ``mm``                 1e2 .. 1e6 kg       when given: the order of ``mc``, either way
+    ``km``                 1e4 .. 1e15 N/m     when given: mode 1 from 0.1 Hz to the rigid
+                                               limit of ``EI``
+    ``cm``                 0 .. 1e7 N s/m      structural damping, up to critical and more
+    =====================  ==================  ==============================================
+
     Raises
     ------
     ValueError
@@ -96,21 +143,13 @@ class VehicleParameters:
     cm: float = 53.117e3
 
     def __post_init__(self) -> None:
-        must_be_positive = {
-            "mc": "kg", "Jc": "kg m^2", "mb": "kg", "Jb": "kg m^2", "EI": "N m^2",
-            "Lc": "m", "ac": "m", "ab": "m", "b": "m",
-            "k_secondary_bogie": "N/m", "k_primary_bogie": "N/m",
-        }
-        for name, unit in must_be_positive.items():
-            object.__setattr__(self, name, positive(name, getattr(self, name), unit))
-        for name, unit in {
-            "h": "m", "c_secondary_bogie": "N s/m", "c_primary_bogie": "N s/m", "cm": "N s/m",
-        }.items():
-            object.__setattr__(self, name, nonnegative(name, getattr(self, name), unit))
-        for name, unit in {"mm": "kg", "km": "N/m"}.items():
+        for name, (lo, hi, unit) in PARAMETER_RANGES.items():
             value = getattr(self, name)
-            if value is not None:
-                object.__setattr__(self, name, positive(name, value, unit))
+            if value is None and name in ("mm", "km"):
+                continue  # computed from EI, mc and Lc
+            if name == "b":
+                value = positive(name, value, unit)  # 0 is a bracket on the suspension point
+            object.__setattr__(self, name, in_range(name, value, lo, hi, unit))
 
         half = self.Lc / 2.0
         if self.ab >= self.ac:

@@ -1,4 +1,6 @@
 import math
+import re
+from dataclasses import fields
 
 import pytest
 
@@ -52,3 +54,47 @@ def test_unknown_field_in_with_():
 def test_frozen():
     with pytest.raises(AttributeError):
         VehicleParameters().mc = 1.0  # type: ignore[misc]
+
+
+# -- physical ranges ------------------------------------------------------------------------
+def test_every_field_has_a_stated_range():
+    from ayd_ss.model.parameters import PARAMETER_RANGES
+
+    assert set(PARAMETER_RANGES) == {f.name for f in fields(VehicleParameters)}
+    doc = VehicleParameters.__doc__
+    for name in PARAMETER_RANGES:
+        assert f"``{name}``" in doc  # the Notes table states and justifies it
+
+
+def _range_cases():
+    from ayd_ss.model.parameters import PARAMETER_RANGES
+
+    for name, (lo, hi, _unit) in PARAMETER_RANGES.items():
+        yield name, hi * 10.0
+        if lo > 0:
+            yield name, lo / 10.0
+
+
+@pytest.mark.parametrize(("field", "value"), list(_range_cases()))
+def test_values_outside_the_physical_range_are_refused(field, value):
+    # e.g. Jc = 1e-9 kg m^2 gave NMV 44.9 beside a warning; an absurd value is a typing error
+    with pytest.raises(ValueError, match=rf"^{field}={re.escape(f'{value:g}')} .*is not allowed: "
+                                         r"expected a value in \[") as exc:
+        VehicleParameters(**{field: value})
+    assert "\n" not in str(exc.value)
+
+
+def test_the_issue_examples_are_refused():
+    with pytest.raises(ValueError, match=r"^Jc=1e-09 kg m\^2 is not allowed: expected a value "
+                                         r"in \[1000, 1e\+08\]"):
+        VehicleParameters(Jc=1e-9)
+    for field, value in (("Jb", 1e-6), ("EI", 1e3), ("mc", 1e9), ("Jc", 1e-3)):
+        with pytest.raises(ValueError, match=rf"^{field}="):
+            VehicleParameters(**{field: value})
+
+
+def test_shipped_vehicles_are_inside_the_ranges():
+    from ayd_ss import load_vehicle
+
+    for name in ("reference", "manchester"):
+        assert isinstance(load_vehicle(name).params, VehicleParameters)
