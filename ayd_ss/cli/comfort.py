@@ -54,6 +54,9 @@ def run(args: argparse.Namespace) -> int:
                      method=args.method)
     out = res.to_dict()
     out["track"] = args.track
+    fit = track.fit_error_at(args.speed / 3.6) if hasattr(track, "fit_error_at") else None
+    if fit is not None:  # a fitted PSD table: how well it serves at this speed
+        out["fit_error"] = fit.to_dict()
     if args.json:
         print(json.dumps(out))
     else:
@@ -61,4 +64,6 @@ def run(args: argparse.Namespace) -> int:
               f"track {args.track}, method {args.method}")
         print(f"anti-yaw dampers: {damper_label(veh.damper)}")
         print(res.table())
+        if fit is not None:
+            print(fit.summary())
     return 0

@@ -45,8 +45,13 @@ def run(args: argparse.Namespace) -> int:
     veh = vehicle_from_args(args)
     res = evaluate(veh, args.speed, track=args.track, method=args.method,
                    weighting=args.weighting)
+    fit = args.track.fit_error_at(args.speed / 3.6) if hasattr(
+        args.track, "fit_error_at") else None  # a fitted PSD table: how well it serves here
     if args.json:
-        print(json.dumps(res.to_dict()))
+        out = res.to_dict()
+        if fit is not None:
+            out["fit_error"] = fit.to_dict()
+        print(json.dumps(out))
     else:
         track = (f"A={res.track_A:.4g} rad m" if res.track_A is not None
                  else getattr(args.track, "name", "") or str(args.track))
@@ -54,4 +59,6 @@ def run(args: argparse.Namespace) -> int:
               f"method {args.method}, weighting {args.weighting}")
         print(f"anti-yaw dampers: {damper_label(veh.damper)}")
         print(res.table())
+        if fit is not None:
+            print(fit.summary())
     return 0
