@@ -10,7 +10,9 @@ File format, as data loggers and spreadsheets write it:
   encoding must be named (``encoding="cp1252"``, CLI ``--encoding``), else the reader says
   which line holds the first byte that is not UTF-8;
 * units are part of the name, ``name_unit`` or ``name [unit]`` (also ``(unit)``):
-  time ``time_s``, ``t [s]`` (seconds only); acceleration ``m/s^2`` (also ``m/s2``,
+  time ``time_s``, ``t [s]``, ``timestamp_s``, ``Zeit [s]`` (seconds only: every column
+  whose unit is seconds, or whose name is a word for time, is a time base, checked against
+  ``fs`` and never read as acceleration); acceleration ``m/s^2`` (also ``m/s2``,
   ``m/s²``, ``m·s⁻²``, ``m_per_s2``). A column whose name carries no unit can be used when
   the unit is declared with ``unit=`` (CLI ``--unit``): ``m/s^2``, ``g`` or ``mm/s^2``.
   Columns labelled ``g`` or ``mm/s^2`` are converted to m/s^2 only when that unit is
@@ -72,7 +74,12 @@ _WRONG_UNITS = {
     "ms": "express time in seconds", "time_ms": "express time in seconds",
 }
 _HINT = {"g": "multiply by 9.80665 to get m/s^2", "mm/s^2": "divide by 1000 to get m/s^2"}
-_TIME_NAMES = ("time_s", "t_s", "time [s]", "t [s]", "time[s]", "t[s]", "time (s)", "t (s)")
+_TIME_NAMES = ("time_s", "t_s", "time [s]", "t [s]", "time[s]", "t[s]", "time (s)", "t (s)",
+               "seconds", "sec", "secs")
+_SECONDS = ("s", "sec", "secs", "seconds")
+# words for a time base (English, German, French, Spanish, Italian, Dutch, Swedish)
+_TIME_WORDS = ("time", "t", "timestamp", "time_stamp", "elapsed", "elapsed_time", "zeit",
+               "messzeit", "temps", "tiempo", "tempo", "tijd", "tid")
 _DELIMS = {"\t": "tab", ";": "';'", ",": "','"}
 
 
@@ -138,19 +145,32 @@ def _unit_of(name: str) -> tuple[str, str]:
     return low, ""
 
 
-def _is_time(name: str) -> bool:
+def _time_kind(name: str) -> str | None:
+    """``"s"`` if column ``name`` is a time base in seconds (unit ``_s``, ``[s]``, ``(s)``),
+    ``"other"`` if its name is a word for time (``time``, ``timestamp``, ``Zeit``, ``elapsed``
+    ...) in another unit or none, else ``None``."""
     low = name.strip().lower()
     if low in _TIME_NAMES:
-        return True
+        return "s"
     base, unit = _unit_of(low)
-    if base in ("time", "t"):
-        if unit != "s":
-            raise ValueError(
-                f"column {name!r} has time unit {unit or 'none'!r}: expected seconds "
-                "(name it 'time_s')"
-            )
-        return True
-    return False
+    if not unit and re.fullmatch(r".+_(s|sec|secs|seconds)", low):
+        base, unit = low.rsplit("_", 1)
+    if unit.lower() in _SECONDS:
+        return "s"
+    return "other" if base.replace(" ", "_") in _TIME_WORDS else None
+
+
+def _is_time(name: str) -> bool:
+    """Whether column ``name`` is a time base in seconds; a time word in another unit (or
+    none) is refused: it is never an acceleration, and the time must be in seconds."""
+    kind = _time_kind(name)
+    if kind == "other":
+        _, unit = _unit_of(name.strip().lower())
+        raise ValueError(
+            f"column {name!r} has time unit {unit or 'none'!r}: expected seconds "
+            "(name it e.g. 'time_s' or 'time [s]', or give it with --time-column)"
+        )
+    return kind == "s"
 
 
 def _accel_unit(name: str, declared: str | None, fname: str) -> str:
@@ -327,24 +347,33 @@ def _read(p, fs, column, declared, time_column, encoding) -> AccelerationRecord:
             f"line {hline} of {p.name} is not a header: expected column names with units, "
             "e.g. 'time_s,accel_z_m_per_s2'"
         )
+    # every column in seconds is a time base: never read as acceleration
+    if time_column is None:
+        time_cols = [i for i, h in enumerate(header) if _is_time(h)]
+    else:  # the other time bases (whatever their unit) are left out
+        time_cols = [i for i, h in enumerate(header) if h != time_column and _time_kind(h)]
     if time_column is not None:
         if time_column not in header:
             raise ValueError(f"time_column={time_column!r} is not allowed: expected one of "
                              f"{', '.join(map(repr, header))}")
         tcol = header.index(time_column)
         _, tunit = _unit_of(time_column)
-        if tunit and tunit.lower() != "s":
+        if tunit and tunit.lower() not in _SECONDS:
             raise ValueError(f"time_column={time_column!r} is not allowed: its unit is "
                              f"{tunit!r}, expected seconds")
     else:
-        time_cols = [i for i, h in enumerate(header) if _is_time(h)]
         if len(time_cols) > 1:
-            raise ValueError(f"{p.name} has {len(time_cols)} time columns: expected at most one "
-                             "(choose one with time_column= / --time-column)")
+            raise ValueError(f"{p.name} has {len(time_cols)} time columns "
+                             f"({', '.join(repr(header[i]) for i in time_cols)}): expected at "
+                             "most one (choose one with time_column= / --time-column)")
         tcol = time_cols[0] if time_cols else None
-    data_cols = [i for i in range(len(header)) if i != tcol]
+    data_cols = [i for i in range(len(header)) if i != tcol and i not in time_cols]
     if column is not None:
-        if column not in header or header.index(column) == tcol:
+        if column in header and header.index(column) not in data_cols:
+            raise ValueError(f"column={column!r} is not allowed: it is a time column (in "
+                             "seconds), not an acceleration; expected one of "
+                             f"{', '.join(repr(header[i]) for i in data_cols)}")
+        if column not in header:
             raise ValueError(
                 f"column={column!r} is not allowed: expected one of "
                 f"{', '.join(repr(header[i]) for i in data_cols)}"
@@ -356,6 +385,8 @@ def _read(p, fs, column, declared, time_column, encoding) -> AccelerationRecord:
         raise ValueError(
             f"column=None is not allowed: {p.name} has {len(data_cols)} data columns "
             f"({', '.join(repr(header[i]) for i in data_cols)}); choose one with --column"
+            + ("" if tcol is not None else
+               ", and if one of them is the time (in seconds), name it with --time-column")
         )
     unit = _accel_unit(header[acol], declared, p.name)
     a, t, dec_comma = _read_rows(lines, p.name, header, delim, acol, tcol)
@@ -401,8 +432,9 @@ def _read(p, fs, column, declared, time_column, encoding) -> AccelerationRecord:
         del t, dt
     elif fs is None:
         raise ValueError(
-            f"fs=None is not allowed: {p.name} has no time column ('time_s'); give the "
-            "sample rate with --fs (or name the time column with --time-column)"
+            f"fs=None is not allowed: {p.name} has no time column (a column in seconds, e.g. "
+            "'time_s' or 'Zeit [s]'); give the sample rate with --fs, or name the time column "
+            "with --time-column"
         )
     check_record_length(a.size, fs, name=f"{p.name}: len(samples)")
     if UNITS[unit] != 1.0:

@@ -168,3 +168,18 @@ def test_unit_and_time_column_options(tmp_path, capsys):
     assert main(["comfort-from-signal", str(path), "--time-column", "Zeit", "--column", "Z"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--unit" in err
+
+
+@pytest.mark.parametrize("time_name", ["timestamp_s", "Zeit [s]", "elapsed [s]"])
+def test_a_time_column_in_seconds_is_checked_against_fs(tmp_path, capsys, time_name):
+    fs, f, amp = 200.0, 4.0, 0.05
+    t = np.arange(int(300 * fs)) / fs
+    a = amp * np.sin(2 * math.pi * f * t)
+    path = _csv(tmp_path / "ts.csv", t, a, header=f"{time_name},accel_z_m_per_s2")
+    for extra in ([], ["--column", "accel_z_m_per_s2"]):
+        assert main(["comfort-from-signal", path, "--fs", "100", *extra]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "fs=100 Hz is not allowed" in err and "200 Hz" in err
+    out = _run_json(capsys, ["comfort-from-signal", path, "--json"])
+    a_w = amp / math.sqrt(2) * wab_abs(f)  # Wab from the standard's formula
+    assert out["nmv"] == pytest.approx(6 * a_w, rel=3e-3)

@@ -76,7 +76,9 @@ def test_labelled_g_needs_declaration_and_conflicts_are_refused(tmp_path):
 def test_time_column_option(tmp_path):
     t, a = _signal()
     f = _write(tmp_path / "tc.csv", "Zeit;Z [m/s^2]", t + 3.0, a, delim=";")
-    with pytest.raises(ValueError, match=r"^column=None is not allowed: tc.csv has 2 data"):
+    # a word for time without a unit: a time base, but seconds must be said
+    with pytest.raises(ValueError, match=r"^column 'Zeit' has time unit 'none': expected "
+                                         r"seconds .*--time-column"):
         read_acceleration_csv(f)
     rec = read_acceleration_csv(f, time_column="Zeit")
     assert rec.t0 == pytest.approx(3.0) and rec.fs == pytest.approx(FS, rel=1e-9)

@@ -110,3 +110,43 @@ def test_fs_missing_disagreeing_or_too_low(tmp_path):
         read_acceleration_csv(g, fs=200.0)
     with pytest.raises(ValueError, match=r"^path=.* no such file"):
         read_acceleration_csv(tmp_path / "missing.csv")
+
+
+@pytest.mark.parametrize("time_name", ["timestamp_s", "Zeit [s]", "elapsed [s]", "t (s)",
+                                       "Messzeit_sec", "time_seconds"])
+def test_every_column_in_seconds_is_a_time_base(tmp_path, time_name):
+    t = np.arange(300 * 200 + 1) / 200 + 3.0  # 200 Hz by construction
+    a = 0.1 * np.sin(2 * np.pi * 2.0 * t)
+    f = _write(tmp_path / "t.csv", f"{time_name},accel_z_m_per_s2", [t, a])
+    rec = read_acceleration_csv(f)  # one data column left: the time is not a candidate
+    assert rec.fs == pytest.approx(200.0, rel=1e-9) and rec.t0 == pytest.approx(3.0)
+    assert rec.column == "accel_z_m_per_s2"
+    # checked against fs, also when the acceleration column is named
+    for kw in ({}, {"column": "accel_z_m_per_s2"}):
+        with pytest.raises(ValueError, match=r"^fs=100 Hz is not allowed: the time column"):
+            read_acceleration_csv(f, fs=100.0, **kw)
+    with pytest.raises(ValueError, match=r"it is a time column \(in seconds\), not an accel"):
+        read_acceleration_csv(f, column=time_name)
+
+
+@pytest.mark.parametrize("time_name", ["timestamp_ms", "Zeit [min]", "elapsed", "timestamp"])
+def test_time_words_in_other_units_are_refused(tmp_path, time_name):
+    t = np.arange(300 * 100 + 1) / 100
+    f = _write(tmp_path / "w.csv", f"{time_name},accel_z_m_per_s2", [t, 0 * t])
+    with pytest.raises(ValueError, match=r"has time unit .*: expected seconds.*--time-column"):
+        read_acceleration_csv(f, fs=100.0, column="accel_z_m_per_s2")
+
+
+def test_without_a_time_column_the_errors_suggest_time_column(tmp_path):
+    n = 300 * 100
+    f = _write(tmp_path / "n.csv", "clock,accel_z_m_per_s2", [np.arange(n) / 100, np.zeros(n)])
+    with pytest.raises(ValueError, match=r"choose one with --column.*--time-column"):
+        read_acceleration_csv(f)
+    g = _write(tmp_path / "m.csv", "accel_z_m_per_s2", [np.zeros(n)])
+    with pytest.raises(ValueError, match=r"^fs=None is not allowed: .*--time-column"):
+        read_acceleration_csv(g)
+    # named, the column is the time base and is checked against fs
+    rec = read_acceleration_csv(f, time_column="clock")
+    assert rec.fs == pytest.approx(100.0)
+    with pytest.raises(ValueError, match=r"^fs=200 Hz is not allowed: the time column"):
+        read_acceleration_csv(f, time_column="clock", fs=200.0)
