@@ -2,8 +2,13 @@
 
 Run from the repository root::
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_grid.py            # ~3-5 min, 2 cores
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_grid.py --small    # cluster runs on 1/5
+    python benchmarks/bench_grid.py                 # ~3-5 min, 2 cores
+    python benchmarks/bench_grid.py --small         # cluster runs on 1/5
+    python benchmarks/bench_grid.py --target-only   # case 1 only (~15 s)
+
+No thread variable is needed: the sweep limits BLAS to one thread in its tasks itself
+(:mod:`ayd_ss._threads`), so the figures are those of a user who sets nothing. The
+environment's ``OPENBLAS_NUM_THREADS`` and ``OMP_NUM_THREADS`` are printed.
 
 The grid is issue 15's example: 50 k (1e6 to 1e8 N/m) x 50 c (1e4 to 5e6 N s/m) x 8 alpha
 (0 to 35 deg) x 50 speeds (50 to 350 km/h), exact method, NMV at three points: 1e6
@@ -117,8 +122,7 @@ def _case(kind: str, n_k: int, workers: int, out: str | None) -> dict:
         import distributed
 
         cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
-                                           processes=True, dashboard_address=None,
-                                           env={"OPENBLAS_NUM_THREADS": "1"})
+                                           processes=True, dashboard_address=None)
         client = distributed.Client(cluster)
         client.run(lambda: __import__("ayd_ss.studies.sweep"))  # warm the workers
         kw["executor"] = client
@@ -212,6 +216,8 @@ def main() -> None:
     ap.add_argument("--small", action="store_true",
                     help="cluster runs on a fifth of the grid (10 k values)")
     ap.add_argument("--no-cluster", action="store_true", help="skip the LocalCluster runs")
+    ap.add_argument("--target-only", action="store_true",
+                    help="only case 1 (the million-point grid into a file)")
     args = ap.parse_args()
     if args.case:
         print(json.dumps(_case(args.case, args.n_k, args.workers, args.out)))
@@ -219,11 +225,14 @@ def main() -> None:
     import ayd_ss
 
     print(f"ayd_ss {ayd_ss.__version__}, {os.cpu_count()} cores, OPENBLAS_NUM_THREADS="
-          f"{os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}, load average "
+          f"{os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}, OMP_NUM_THREADS="
+          f"{os.environ.get('OMP_NUM_THREADS', 'unset')}, load average "
           + " ".join(f"{x:.2f}" for x in os.getloadavg()))
     n = GRID["n_k"]
     target = _run_case("pool", n, 2, True)
     _show("1. million-point grid, sweep(jobs=2, out=FILE)  [target <= 60 s]", target)
+    if args.target_only:
+        return
     _show("2. the same, in memory (no out)", _run_case("pool", n, 2, False))
     base = _run_case("per_vehicle", n // 10, 2, False)
     _show("3. baseline: per-vehicle ComfortModel path, jobs=2, a tenth of the grid", base)

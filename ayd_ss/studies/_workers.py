@@ -20,6 +20,8 @@ import sys
 import threading
 import time
 
+from .._threads import limit_process_to_one_thread
+
 __all__ = ["process_pool", "stop_pool", "as_executor", "worker_init"]
 
 _PR_SET_PDEATHSIG = 1  # from <linux/prctl.h>
@@ -47,8 +49,10 @@ def _watch_parent(parent_pid: int) -> None:
 
 
 def worker_init(parent_pid: int) -> None:
-    """Initializer of a sweep worker (see the module docstring)."""
+    """Initializer of a sweep worker (see the module docstring); one BLAS thread, since
+    the pool already runs one process per core."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    limit_process_to_one_thread()
     _set_pdeathsig()
     if os.getppid() != parent_pid:  # the parent died before prctl took effect
         os._exit(1)

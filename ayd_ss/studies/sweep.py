@@ -100,6 +100,7 @@ from typing import Any
 
 import numpy as np
 
+from .._threads import single_threaded_blas
 from .._units import kmh_to_ms
 from .._validation import in_range, one_of, positive, positive_int
 from .._version import __version__
@@ -354,7 +355,16 @@ def _variances(model, job: _Job, spec, speeds, res, it, iw=0) -> None:
 def _run_chunk(job: _Job, configs: list[tuple[Any, float]], s0: int = 0,
                s1: int | None = None) -> dict[str, np.ndarray]:
     """Evaluate a task: vehicles ``configs`` at the speeds ``s0:s1``; arrays stacked over
-    the task's vehicles. The modes are computed by the task that holds the first speed."""
+    the task's vehicles. The modes are computed by the task that holds the first speed.
+
+    One BLAS thread: the work is many small matrices, and the parallelism is the tasks
+    (a pool process or a cluster worker per core)."""
+    with single_threaded_blas():
+        return _compute_chunk(job, configs, s0, s1)
+
+
+def _compute_chunk(job: _Job, configs: list[tuple[Any, float]], s0: int,
+                   s1: int | None) -> dict[str, np.ndarray]:
     s1 = len(job.speeds_kmh) if s1 is None else s1
     modal = job.modal and s0 == 0
     # the Maxwell vehicles of the task through the batch (which vehicles share a task
