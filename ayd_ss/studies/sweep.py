@@ -41,7 +41,7 @@ Output file
     cut along every dimension, so a slice along any dimension reads a bounded part of
     the file; gzip with ``compress=1..9``; ``status`` and ``modal_status`` as integer
     codes into a table of their distinct texts, decoded by :func:`load_sweep` and
-    :func:`open_sweep` (see :mod:`ayd_ss.studies._store`). The dataset returned by a sweep
+    :func:`open_sweep` (see :mod:`ayd_ss.io.sweep_store`). The dataset returned by a sweep
     with ``out`` is opened *lazily* from that file: values are read when used;
     ``ds.load()`` reads them all into memory, ``ds.close()`` closes the file.
 Checkpoints
@@ -110,9 +110,9 @@ from ..dampers.registry import damper_label
 from ..excitation.track import TrackSpectrum
 from ..model.parameters import VehicleParameters
 from ..model.vehicle import Vehicle
-from . import _store
-from ._store import atomic_write as _atomic_write
-from ._store import encode_text
+from ..io import sweep_store as _store
+from ..io.sweep_store import atomic_write as _atomic_write
+from ..io.sweep_store import encode_text
 from ._workers import as_executor, process_pool, stop_pool
 
 __all__ = ["sweep", "run_sweep", "SweepSpec", "Execution", "chunk_layout", "load_sweep",

@@ -7,7 +7,7 @@ import pytest
 import xarray as xr
 
 from ayd_ss import Maxwell
-from ayd_ss.studies import _store
+from ayd_ss.io import sweep_store as _store
 from ayd_ss.studies.sweep import load_sweep, open_sweep, parts_dir, save_sweep, sweep
 
 SPEEDS = [80.0, 150.0, 220.0, 300.0, 350.0]
