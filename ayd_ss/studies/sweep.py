@@ -41,7 +41,7 @@ Output file
     cut along every dimension, so a slice along any dimension reads a bounded part of
     the file; gzip with ``compress=1..9``; ``status`` and ``modal_status`` as integer
     codes into a table of their distinct texts, decoded by :func:`load_sweep` and
-    :func:`open_sweep` (see :mod:`ayd_ss.studies._store`). The dataset returned by a sweep
+    :func:`open_sweep` (see :mod:`ayd_ss.io.sweep_store`). The dataset returned by a sweep
     with ``out`` is opened *lazily* from that file: values are read when used;
     ``ds.load()`` reads them all into memory, ``ds.close()`` closes the file.
 Checkpoints
@@ -100,6 +100,7 @@ from typing import Any
 
 import numpy as np
 
+from .._threads import single_threaded_blas
 from .._units import kmh_to_ms
 from .._validation import in_range, one_of, positive, positive_int
 from .._version import __version__
@@ -109,9 +110,9 @@ from ..dampers.registry import damper_label
 from ..excitation.track import TrackSpectrum
 from ..model.parameters import VehicleParameters
 from ..model.vehicle import Vehicle
-from . import _store
-from ._store import atomic_write as _atomic_write
-from ._store import encode_text
+from ..io import sweep_store as _store
+from ..io.sweep_store import atomic_write as _atomic_write
+from ..io.sweep_store import encode_text
 from ._workers import as_executor, process_pool, stop_pool
 
 __all__ = ["sweep", "run_sweep", "SweepSpec", "Execution", "chunk_layout", "load_sweep",
@@ -354,7 +355,16 @@ def _variances(model, job: _Job, spec, speeds, res, it, iw=0) -> None:
 def _run_chunk(job: _Job, configs: list[tuple[Any, float]], s0: int = 0,
                s1: int | None = None) -> dict[str, np.ndarray]:
     """Evaluate a task: vehicles ``configs`` at the speeds ``s0:s1``; arrays stacked over
-    the task's vehicles. The modes are computed by the task that holds the first speed."""
+    the task's vehicles. The modes are computed by the task that holds the first speed.
+
+    One BLAS thread: the work is many small matrices, and the parallelism is the tasks
+    (a pool process or a cluster worker per core)."""
+    with single_threaded_blas():
+        return _compute_chunk(job, configs, s0, s1)
+
+
+def _compute_chunk(job: _Job, configs: list[tuple[Any, float]], s0: int,
+                   s1: int | None) -> dict[str, np.ndarray]:
     s1 = len(job.speeds_kmh) if s1 is None else s1
     modal = job.modal and s0 == 0
     # the Maxwell vehicles of the task through the batch (which vehicles share a task
