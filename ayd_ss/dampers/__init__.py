@@ -2,7 +2,9 @@
 
 See :mod:`ayd_ss.dampers._base` for the signal convention every law follows. The model
 library: :class:`KelvinVoigt`, :class:`Maxwell`, :class:`Zener`,
-:class:`MaxwellBushing`, :class:`GeneralizedMaxwell`, :class:`InerterSpringDamper`.
+:class:`MaxwellBushing`, :class:`GeneralizedMaxwell`, :class:`InerterSpringDamper`;
+nonlinear (a spring in series with a piecewise-linear dashpot): :class:`BlowOffDamper`,
+:class:`TableDamper` (:mod:`ayd_ss.dampers.blow_off`).
 Passivity: :func:`is_passive`, :func:`check_passivity`. Laws far faster than the
 vehicle: :func:`residualise` (:mod:`ayd_ss.dampers.reduction`, applied by the assembly).
 Rig data and fits: :func:`read_damper_csv`, :func:`fit_damper`. Names and files:
@@ -15,6 +17,10 @@ from ._base import DamperModel as DamperModel
 from ._base import LawMatrices as LawMatrices
 from ._base import law_dynamic_stiffness as law_dynamic_stiffness
 from ._base import law_statespace as law_statespace
+from .blow_off import BlowOffDamper as BlowOffDamper
+from .blow_off import NonlinearDamper as NonlinearDamper
+from .blow_off import TableDamper as TableDamper
+from .blow_off import is_nonlinear as is_nonlinear
 from .bushing import MaxwellBushing as MaxwellBushing
 from .fitting import DamperData as DamperData
 from .fitting import FitResult as FitResult

@@ -12,6 +12,7 @@ from typing import Any
 
 from .._validation import one_of
 from ._base import DamperModel
+from .blow_off import BlowOffDamper, TableDamper
 from .bushing import MaxwellBushing
 from .generalized_maxwell import GeneralizedMaxwell
 from .inerter import InerterSpringDamper
@@ -25,12 +26,13 @@ __all__ = ["DAMPER_MODELS", "ALIASES", "damper_class", "damper_from_params", "da
 DAMPER_MODELS: dict[str, type[DamperModel]] = {
     cls.kind: cls
     for cls in (KelvinVoigt, Maxwell, Zener, MaxwellBushing, GeneralizedMaxwell,
-                InerterSpringDamper)
+                InerterSpringDamper, BlowOffDamper, TableDamper)
 }
 """Registry name -> model class."""
 
 ALIASES = {"kv": "kelvin_voigt", "gmaxwell": "generalized_maxwell",
-           "inerter": "inerter_spring_damper", "sls": "zener"}
+           "inerter": "inerter_spring_damper", "sls": "zener", "blow_off": "bilinear",
+           "table": "damper_table"}
 """Short names accepted everywhere a model name is."""
 
 
