@@ -72,7 +72,7 @@ def test_sigma_v_is_the_dashpot_velocity_rms_and_a_fixed_point():
     for name in ("ayd_front_outer", "ayd_rear_inner"):
         d = ds[name]
         # the fixed point: c_eq = E[f'(v)] at its own sigma_v
-        assert float(law.gaussian_damping(d.sigma_v)) == pytest.approx(d.c_eq, rel=1e-7)
+        assert float(law.gaussian_damping(d.sigma_v)) == pytest.approx(d.c_eq, rel=lin.tolerance)
         var = _dashpot_velocity_variance(lin.description, name, d.c_eq, 1e7, SPEED / 3.6, spec)
         assert math.sqrt(var) == pytest.approx(d.sigma_v, rel=2e-3)
 
