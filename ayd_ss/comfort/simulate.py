@@ -56,7 +56,8 @@ from .plant import REFERENCE_POINTS, Plant, PointMap, as_plant
 
 _LABEL = {v: k for k, v in REFERENCE_POINTS.items()}
 
-__all__ = ["HOLD_RATE_HZ", "PointSimulation", "SimulationResult", "simulate_comfort"]
+__all__ = ["HOLD_RATE_HZ", "PointSimulation", "SimulationResult", "simulate_comfort",
+           "MonteCarloPoint", "DashpotStatistics", "NonlinearSimulation", "simulate_nonlinear"]
 
 _WARMUP_DECAY = 12.0
 
@@ -370,3 +371,284 @@ def simulate_comfort(
               "hold": f"first-order at {L * fs:g} Hz, compensated", "weighting": weighting},
         index=ix.name,
     )
+
+
+# --- nonlinear dampers ---------------------------------------------------------------
+
+@dataclass(frozen=True)
+class MonteCarloPoint:
+    """Monte Carlo statistics at one carbody point (:func:`simulate_nonlinear`).
+
+    Attributes
+    ----------
+    rms, rms_se : float
+        Weighted RMS ``a_w`` (m/s^2), ``sqrt`` of the mean over the realisations of each
+        record's mean square, and its standard error (delta method).
+    nmv, nmv_se : float
+        The Gaussian form ``6 Phi^-1(0.95) a_w`` and its standard error.
+    nmv_standard, nmv_standard_se : float
+        Mean of the realisations' EN 12299 standard-method NMV and its standard error
+        (NaN for records shorter than 300 s).
+    rms_unweighted : float
+        Unweighted RMS (m/s^2).
+    per_realisation : tuple of float
+        Each realisation's weighted RMS.
+    """
+
+    rms: float
+    rms_se: float
+    nmv: float
+    nmv_se: float
+    nmv_standard: float
+    nmv_standard_se: float
+    rms_unweighted: float
+    per_realisation: tuple = field(repr=False, default=())
+
+
+@dataclass(frozen=True)
+class DashpotStatistics:
+    """The dashpot velocity of one damper over all realisations.
+
+    Attributes
+    ----------
+    rms : float
+        RMS dashpot velocity (m/s).
+    kurtosis : float
+        ``E[v^4] / E[v^2]^2`` (3 for a Gaussian velocity).
+    ratio : float
+        ``rms / v0`` (first knee of the law).
+    """
+
+    rms: float
+    kurtosis: float
+    ratio: float
+
+
+@dataclass(frozen=True, eq=False)
+class NonlinearSimulation:
+    """Result of :func:`simulate_nonlinear`.
+
+    Attributes
+    ----------
+    points : PointMap
+        :class:`MonteCarloPoint` per point name (``"center"`` etc. find C, B1, B2).
+    dampers : dict
+        :class:`DashpotStatistics` per nonlinear element.
+    speed_kmh, duration_s, warmup_s, fs : float
+    realisations : int
+    seeds : tuple of int
+    info : dict
+    """
+
+    points: PointMap
+    dampers: dict
+    speed_kmh: float
+    duration_s: float
+    warmup_s: float
+    fs: float
+    realisations: int
+    seeds: tuple
+    info: dict = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> MonteCarloPoint:
+        return self.points[name]
+
+    def to_dict(self) -> dict:
+        return {
+            "model": "nonlinear time-domain simulation (Monte Carlo over track realisations)",
+            "speed_kmh": self.speed_kmh, "duration_s": self.duration_s,
+            "warmup_s": self.warmup_s, "fs_hz": self.fs, "realisations": self.realisations,
+            "seeds": list(self.seeds),
+            "points": {n: {"rms": p.rms, "rms_se": p.rms_se, "nmv": p.nmv, "nmv_se": p.nmv_se,
+                           "nmv_standard": p.nmv_standard,
+                           "nmv_standard_se": p.nmv_standard_se,
+                           "rms_unweighted": p.rms_unweighted}
+                       for n, p in self.points.items()},
+            "dampers": {n: {"rms": d.rms, "kurtosis": d.kurtosis, "sigma_v_over_v0": d.ratio}
+                        for n, d in self.dampers.items()},
+        }
+
+
+def simulate_nonlinear(
+    vehicle: Vehicle | VehicleDescription,
+    speed_kmh: float,
+    *,
+    realisations: int = 4,
+    seed: int = 0,
+    duration_s: float = 300.0,
+    track: object = "low",
+    fs: float = 1000.0,
+    warmup_s: float | None = None,
+    weighting: str = "en12299",
+    batch: int = 4,
+) -> NonlinearSimulation:
+    """Simulate a vehicle with nonlinear dampers over seeded track realisations.
+
+    The track, its exact wheelset shifts and its compensated first-order hold are those
+    of :func:`simulate_comfort` (realisation ``seed + i`` is :func:`simulate_comfort`'s
+    ``seed``). The vehicle is the linear one with each nonlinear damper at its
+    small-amplitude law, plus the dashpot's departure from it, integrated by
+    :class:`~ayd_ss.dampers.nonlinear_dynamics.PiecewiseLinearStepper` (exact linear
+    part, implicit piecewise-linear dashpot; A-stable in a fast dashpot state). ``Wab``
+    is integrated with the vehicle, as in :func:`simulate_comfort`.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or VehicleDescription
+        Any element may carry a :class:`~ayd_ss.dampers.blow_off.NonlinearDamper`.
+    speed_kmh : float
+        km/h, in (0, 600].
+    realisations : int
+        Independent track realisations (at least 2, for a standard error).
+    seed : int
+        Seed of the first realisation; realisation ``i`` uses ``seed + i``.
+    duration_s : float
+        Evaluated record per realisation (s), at least 10; the standard-method NMV
+        needs 300.
+    track : str, float or TrackSpectrum
+    fs : float
+        Integration and record rate (Hz), at least 400.
+    warmup_s : float, optional
+        Discarded start (s); default ``12 / min|Re(lambda)|`` of the small-amplitude
+        vehicle and ``Wab``.
+    weighting : str
+    batch : int
+        Realisations integrated together (memory: about ``8 batch fs duration_s`` floats
+        of input).
+
+    Returns
+    -------
+    NonlinearSimulation
+        Weighted RMS, Gaussian and standard-method NMV with their Monte Carlo standard
+        errors at every point, RMS and kurtosis of every dashpot velocity.
+    """
+    from ..dampers.nonlinear_dynamics import (
+        PiecewiseLinearStepper,
+        damper_channels,
+        nonlinear_elements,
+        with_laws,
+    )
+    from ..model.assembly import assemble
+    from ..weighting.filters import WEIGHTINGS, wab_matrices
+
+    V = kmh_to_ms(speed_kmh)
+    if isinstance(realisations, bool) or not isinstance(realisations, (int, np.integer)) \
+            or realisations < 2:
+        raise ValueError(f"realisations={realisations!r} is not allowed: expected an integer "
+                         ">= 2 (a standard error needs two)")
+    duration_s = positive("duration_s", duration_s, "s")
+    if duration_s < 10.0:
+        raise ValueError(f"duration_s={duration_s:g} s is not allowed: expected >= 10 s")
+    fs = positive("fs", fs, "Hz")
+    if fs < HOLD_RATE_HZ:
+        raise ValueError(f"fs={fs:g} Hz is not allowed: expected >= {HOLD_RATE_HZ:g} Hz")
+    weighting = one_of("weighting", weighting, WEIGHTINGS)
+    if isinstance(vehicle, Vehicle):
+        desc = vehicle.description
+    elif isinstance(vehicle, VehicleDescription):
+        desc = vehicle
+    else:
+        raise ValueError(f"vehicle={vehicle!r} is not allowed: expected an ayd_ss.Vehicle or "
+                         "a VehicleDescription")
+    spec = track_spectrum(track)
+    laws = nonlinear_elements(desc)
+    names = list(laws)
+    law_list = [laws[n] for n in names]
+    c0 = [law.small_amplitude_damping for law in law_list]
+    lin = with_laws(desc, {n: law.equivalent(c) for n, law, c in zip(names, law_list, c0)})
+    m = assemble(lin)
+    plant = Plant.from_matrices(m, lin)
+    chans = damper_channels(lin, m.states, m.A, dict(zip(names, c0)))
+    Aw, Bw, Cw, Dw = (np.asarray(x, dtype=float) for x in wab_matrices(weighting))
+    check_stable(plant.A, "the vehicle")
+    # vehicle and one Wab per point, driven by that point's acceleration
+    n, nu = plant.A.shape[0], plant.B.shape[1]
+    npt, nwab = len(plant.points), Aw.shape[0]
+    N = n + npt * nwab
+    A = np.zeros((N, N))
+    B = np.zeros((N, nu))
+    A[:n, :n], B[:n] = plant.A, plant.B
+    Cout = np.zeros((2 * npt, N))
+    Dout = np.zeros((2 * npt, nu))
+    for k in range(npt):
+        o = n + k * nwab
+        A[o:o + nwab, :n] = Bw @ plant.Ca[k:k + 1]
+        A[o:o + nwab, o:o + nwab] = Aw
+        B[o:o + nwab] = Bw @ plant.Da[k:k + 1]
+        Cout[k, o:o + nwab] = Cw[0]
+        Cout[k, :n] += Dw[0, 0] * plant.Ca[k]
+        Dout[k] = Dw[0, 0] * plant.Da[k]
+        Cout[npt + k, :n] = plant.Ca[k]
+        Dout[npt + k] = plant.Da[k]
+    lam = np.concatenate([np.linalg.eigvals(plant.A), np.linalg.eigvals(Aw)])
+    if warmup_s is None:
+        warmup_s = _WARMUP_DECAY / float(np.min(-lam.real))
+    warmup_s = float(warmup_s)
+    if not (math.isfinite(warmup_s) and warmup_s >= 0.0):
+        raise ValueError(f"warmup_s={warmup_s!r} is not allowed: expected a finite value >= 0")
+    stepper = PiecewiseLinearStepper(A, B, chans, law_list, 1.0 / fs)
+
+    shifts = plant.distances.tolist()
+    n_eval = int(round(duration_s * fs))
+    n_warm = int(math.ceil(warmup_s * fs))
+    nsteps = n_warm + n_eval
+    dx = V / fs
+    seeds = tuple(int(seed) + i for i in range(int(realisations)))
+    ms_w = np.empty((len(seeds), npt))
+    ms_u = np.empty((len(seeds), npt))
+    nmv_std = np.full((len(seeds), npt), math.nan)
+    v2 = np.zeros(len(chans))
+    v4 = np.zeros(len(chans))
+    nb = max(1, int(batch))
+    for b0 in range(0, len(seeds), nb):
+        group = seeds[b0:b0 + nb]
+        R = len(group)
+        U = np.empty((nu, R, nsteps + 1))
+        nw = plant.nw
+        for r, sd in enumerate(group):
+            prof = track_profile(spec, length_m=(nsteps + 1) * dx + max(shifts) + 10.0, dx=dx,
+                                 seed=sd)
+            held = _held_input_profile(prof, 1)
+            for j, d in enumerate(shifts):
+                U[j, r] = held.elevation(d)[:nsteps + 1]
+                U[nw + j, r] = V * held.slope(d)[:nsteps + 1]
+        _, Y, vel = stepper.run(np.zeros((N, R)), nsteps, U=lambda i0, i1, U=U: U[:, :, i0:i1 + 1],
+                                outputs=Cout)
+        Y += np.einsum("pj,jrk->prk", Dout, U)
+        Y = Y[:, :, n_warm + 1:]
+        vel = vel[:, :, n_warm + 1:]
+        if not (np.all(np.isfinite(Y)) and np.all(np.isfinite(vel))):
+            raise ArithmeticError("the nonlinear simulation produced non-finite values")
+        ms_w[b0:b0 + R] = np.mean(Y[:npt] ** 2, axis=2).T
+        ms_u[b0:b0 + R] = np.mean(Y[npt:] ** 2, axis=2).T
+        v2 += np.sum(vel ** 2, axis=(1, 2))
+        v4 += np.sum(vel ** 4, axis=(1, 2))
+        if n_eval / fs >= BLOCK_S * N_BLOCKS:
+            for r in range(R):
+                for k in range(npt):
+                    nmv_std[b0 + r, k] = comfort_from_weighted(Y[k, r], fs).nmv
+    nr = len(seeds)
+    out = PointMap()
+    for k, name in enumerate(plant.points):
+        msm = float(np.mean(ms_w[:, k]))
+        rms = math.sqrt(msm)
+        se = float(np.std(ms_w[:, k], ddof=1) / math.sqrt(nr)) / (2.0 * rms)
+        std = nmv_std[:, k]
+        out[name] = MonteCarloPoint(
+            rms, se, nmv_from_rms(rms), nmv_from_rms(se), float(np.mean(std)),
+            float(np.std(std, ddof=1) / math.sqrt(nr)),
+            math.sqrt(float(np.mean(ms_u[:, k]))),
+            tuple(float(x) for x in np.sqrt(ms_w[:, k])))
+    count = nr * n_eval
+    dampers = {}
+    for i, (nm, law) in enumerate(zip(names, law_list)):
+        m2, m4 = v2[i] / count, v4[i] / count
+        rms = math.sqrt(m2)
+        dampers[nm] = DashpotStatistics(rms, m4 / m2 ** 2 if m2 > 0 else math.nan,
+                                        rms / law.knots[0] if law.knots else 0.0)
+    A_ = getattr(spec, "A", None)
+    return NonlinearSimulation(
+        out, dampers, float(speed_kmh), n_eval / fs, n_warm / fs, fs, nr, seeds,
+        info={"track_A": None if A_ is None else float(A_), "weighting": weighting,
+              "scheme": "exact first-order hold for the linear part, implicit piecewise-"
+                        "linear dashpot", "shifts_m": shifts})

@@ -123,12 +123,18 @@ class PiecewiseLinearStepper:
 
     ``S x`` are the damper forces (one row per channel), ``psi_i(F) = F / c_ref_i -
     f_i^-1(F)`` the departure of damper ``i``'s dashpot from the linear one the model
-    was assembled with (zero while it stays on its first segment when ``c_ref = f'(0)``).
+    was assembled with (zero on the first segment when ``c_ref = f'(0)``). Over a step
+    ``u`` and ``psi`` are taken linear in time (first-order hold, exact matrix
+    exponential for the linear part); the new ``psi`` is implicit. On a segment ``psi``
+    is affine, ``psi = alpha F + beta``, so the implicit equation
+    ``F = b + K psi(F)`` is linear once the segments are known: the segments of the last
+    step are tried first and corrected until they agree (Newton on a piecewise-linear
+    function, exact when it stops).
 
     Parameters
     ----------
     A, B : ndarray
-        The linear model (``B`` may have zero columns for a free response).
+        The linear model (``B`` with zero columns for a free response).
     channels : list of DamperChannel
     laws : list of NonlinearDamper
         The law of each channel.
@@ -136,106 +142,166 @@ class PiecewiseLinearStepper:
         Step (s).
     """
 
+    MAX_NEWTON = 30
+
     def __init__(self, A, B, channels, laws, dt: float) -> None:
         from ..weighting.en12299 import discretise
 
         self.n = A.shape[0]
         self.dt = float(dt)
         nc = len(channels)
+        self.nc = nc
         S = np.zeros((nc, self.n))
-        for k, ch in enumerate(channels):
-            S[k, ch.index] = ch.force_scale
-        # r = sv x, F = k_s r = force_scale x; psi acts on r', hence on x' as psi / sv
-        sv = np.array([ch.force_scale / law.k_s for ch, law in zip(channels, laws)])
         E = np.zeros((self.n, nc))
-        for k, ch in enumerate(channels):
-            E[ch.index, k] = 1.0 / sv[k]
-        Bfull = np.hstack([B, E]) if B.size else E
+        for k, (ch, law) in enumerate(zip(channels, laws)):
+            S[k, ch.index] = ch.force_scale
+            # the state is r / sv with F = k_s r = force_scale x: psi acts on x' as psi / sv
+            E[ch.index, k] = law.k_s / ch.force_scale
+        m = B.shape[1]
+        Bfull = np.hstack([B, E])
         Ad, B0, B1, _, _ = discretise(A, Bfull, np.zeros((1, self.n)),
                                       np.zeros((1, Bfull.shape[1])), self.dt)
-        m = B.shape[1] if B.size else 0
         self.Ad = Ad
         self.B0u, self.B1u = B0[:, :m], B1[:, :m]
         self.G0, self.G1 = B0[:, m:], B1[:, m:]
         self.S = S
-        self.K = S @ self.G1  # new forces depend on new psi through K
-        self.c_ref = np.array([ch.c_ref for ch in channels])
-        # per law: knot forces and the slopes of 1/f^-1 on each segment (inverse law)
-        self._segments = []
-        for law, c in zip(laws, self.c_ref):
-            s = np.array(law.slopes)
-            fk = law._knot_forces()  # forces at 0, v_1, v_2, ...
-            inv = 1.0 / s  # dv/dF on each segment
-            # v = f^-1(F) = sign(F) (vk + (|F| - fk) / s_k) on segment k
-            vk = np.concatenate([[0.0], np.array(law.knots)])
-            self._segments.append((fk, inv, vk, 1.0 / c))
+        self.K = S @ self.G1  # the new forces depend on the new psi through K
+        # segments of the inverse laws, padded to a common count (extra knots at inf)
+        nk = max(len(law.slopes) for law in laws) if laws else 1
+        self.fk = np.full((nc, nk), np.inf)  # knot forces 0, f(v_1), ...
+        self.vk = np.zeros((nc, nk))  # knot velocities 0, v_1, ...
+        self.inv = np.ones((nc, nk))  # 1 / slope on each segment
+        cinv = np.array([1.0 / ch.c_ref for ch in channels])
+        for k, law in enumerate(laws):
+            q = len(law.slopes)
+            self.fk[k, :q] = law._knot_forces()
+            self.vk[k, :q] = (0.0,) + tuple(law.knots)
+            self.inv[k, :q] = 1.0 / np.array(law.slopes)
+        # psi = alpha F + beta sign(F) on a segment
+        self.alpha = cinv[:, None] - self.inv
+        self.beta = -(self.vk - self.fk * self.inv)
+        self.beta[~np.isfinite(self.beta)] = 0.0
+        self._rows = np.arange(nc)[:, None]
+        # per channel and segment: alpha, beta, vk, fk, 1/slope in one table (one gather)
+        fk = np.where(np.isfinite(self.fk), self.fk, 0.0)
+        self._table = np.stack([self.alpha, self.beta, self.vk, fk, self.inv], axis=2)
+        # (I - K diag(alpha))^-1 for every combination of segments (code = mixed radix)
+        self._radix = nk ** np.arange(nc)
+        codes = np.arange(nk ** nc) if nc else np.zeros(0, int)
+        segs = (codes[:, None] // self._radix[None, :]) % nk  # (ncodes, nc)
+        a = self.alpha[np.arange(nc)[None, :], segs]  # (ncodes, nc)
+        with np.errstate(all="ignore"):
+            J = np.eye(nc)[None] - self.K[None] * a[:, None, :]
+            self._Jinv = np.linalg.inv(J) if nc else J
 
-    def psi(self, F: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``psi(F)``, its slope and the dashpot velocity ``f^-1(F)``, per channel row."""
-        out = np.empty_like(F)
-        slope = np.empty_like(F)
-        vel = np.empty_like(F)
-        for k, (fk, inv, vk, cinv) in enumerate(self._segments):
-            a = np.abs(F[k])
-            seg = np.searchsorted(fk, a, side="right") - 1
-            v = vk[seg] + (a - fk[seg]) * inv[seg]
-            vel[k] = np.sign(F[k]) * v
-            out[k] = F[k] * cinv - vel[k]
-            slope[k] = cinv - inv[seg]
-        return out, slope, vel
+    def segments(self, F: np.ndarray) -> np.ndarray:
+        """Segment index of each force (nc, R)."""
+        return (np.abs(F)[:, :, None] >= self.fk[:, None, 1:]).sum(axis=2)
 
-    def run(self, x0: np.ndarray, U: np.ndarray | None, nsteps: int, *, record=None,
-            every: int = 1):
+    def velocity(self, F: np.ndarray, seg: np.ndarray | None = None) -> np.ndarray:
+        """Dashpot velocities ``f^-1(F)`` (nc, R)."""
+        seg = self.segments(F) if seg is None else seg
+        r = self._rows
+        return np.sign(F) * (self.vk[r, seg] + (np.abs(F) - self.fk[r, seg]) * self.inv[r, seg])
+
+    def _psi(self, F, seg):
+        r = self._rows
+        return self.alpha[r, seg] * F + self.beta[r, seg] * np.sign(F)
+
+    def run(self, x0: np.ndarray, nsteps: int, *, U=None, outputs: np.ndarray | None = None,
+            chunk: int = 4096):
         """Step ``nsteps`` times from ``x0`` (n, R).
 
         Parameters
         ----------
         x0 : ndarray (n, R)
-        U : ndarray (m, R, nsteps + 1) or None
-            Inputs at the step times (linear between them).
         nsteps : int
-        record : callable, optional
-            ``record(step, x, vel)`` called after each ``every``-th step with the state
-            (n, R) and the dashpot velocities (nc, R).
-        every : int
+        U : callable or None
+            ``U(i0, i1)`` returns the inputs at steps ``i0 .. i1`` (inclusive) as an
+            array (m, R, i1 - i0 + 1); None for a free response.
+        outputs : ndarray (p, n), optional
+            Output rows recorded at every step.
+        chunk : int
+            Steps whose input drive is formed at once.
 
         Returns
         -------
-        ndarray (n, R)
+        x : ndarray (n, R)
             The final state.
+        Y : ndarray (p, R, nsteps + 1)
+            ``outputs @ x`` at every step (from step 0).
+        vel : ndarray (nc, R, nsteps + 1)
+            Every damper's dashpot velocity.
 
         Raises
         ------
         ConvergenceError
-            If the implicit step's segments do not settle (a state the law cannot reach).
+            If the implicit step's segments do not settle.
         """
         x = np.array(x0, dtype=float)
-        nc = self.S.shape[0]
-        eye = np.eye(nc)
+        R = x.shape[1]
+        nc, n = self.nc, self.n
+        C = np.zeros((0, n)) if outputs is None else np.asarray(outputs, dtype=float)
+        p_out = C.shape[0]
+        Y = np.empty((p_out, R, nsteps + 1))
+        vel = np.empty((nc, R, nsteps + 1))
         F = self.S @ x
-        p, sl, vel = self.psi(F)
-        if record is not None:
-            record(0, x, vel)
-        for i in range(nsteps):
-            xl = self.Ad @ x + self.G0 @ p
+        seg = self.segments(F)
+        p = self._psi(F, seg)
+        Y[:, :, 0] = C @ x
+        vel[:, :, 0] = self.velocity(F, seg)
+        K, G1, S = self.K, self.G1, self.S
+        r = self._rows
+        # one product per step gives the linear prediction, its forces and its outputs
+        L = np.vstack([self.Ad, S @ self.Ad, C @ self.Ad])
+        Lp = np.vstack([self.G0, S @ self.G0, C @ self.G0])
+        CG1 = C @ G1
+        Bu0 = np.vstack([self.B0u, S @ self.B0u, C @ self.B0u])
+        Bu1 = np.vstack([self.B1u, S @ self.B1u, C @ self.B1u])
+        M = np.hstack([L, Lp])
+        f1 = float(np.min(self.fk[:, 1])) if self.fk.shape[1] > 1 else np.inf
+        lin0 = not (self.alpha[:, 0].any() or self.beta[:, 0].any())  # psi = 0 on segment 0
+        inv0 = self.inv[:, :1]
+        z = np.empty((n + nc, R))
+        for i0 in range(0, nsteps, chunk):
+            i1 = min(i0 + chunk, nsteps)
+            drive = None
             if U is not None:
-                xl += self.B0u @ U[:, :, i] + self.B1u @ U[:, :, i + 1]
-            b = self.S @ xl  # forces without the new psi
-            Fn = b + self.K @ p  # predictor: the segments of the last step
-            for _ in range(20):
-                pn, sl, vel = self.psi(Fn)
-                res = Fn - b - self.K @ pn
-                if np.max(np.abs(res)) <= 1e-10 * (np.max(np.abs(Fn)) + np.max(np.abs(b))):
-                    break
-                # Newton: (I - K diag(sl)) dF = -res, per run
-                J = eye[None] - self.K[None] * sl.T[:, None, :]
-                Fn = Fn - np.linalg.solve(J, res.T[:, :, None])[:, :, 0].T
-            else:
-                raise ConvergenceError(f"the implicit damper step did not converge at step {i} "
-                                       f"(t = {i * self.dt:g} s): residual "
-                                       f"{float(np.max(np.abs(res))):.3g} N")
-            p = pn
-            x = xl + self.G1 @ p
-            if record is not None and (i + 1) % every == 0:
-                record(i + 1, x, vel)
-        return x
+                u = U(i0, i1)
+                drive = (np.einsum("ij,jrk->irk", Bu0, u[:, :, :-1])
+                         + np.einsum("ij,jrk->irk", Bu1, u[:, :, 1:]))
+            for i in range(i0, i1):
+                z[:n] = x
+                z[n:] = p
+                w = M @ z
+                if drive is not None:
+                    w += drive[:, :, i - i0]
+                xl, b, cx = w[:n], w[n:n + nc], w[n + nc:]
+                if lin0 and np.abs(b).max() < f1:  # every dashpot on its first segment
+                    p = np.zeros((nc, R))
+                    x = xl
+                    Y[:, :, i + 1] = cx
+                    vel[:, :, i + 1] = b * inv0
+                    continue
+                Fe = b + K @ p  # predictor: the last step's psi
+                for _ in range(self.MAX_NEWTON):
+                    seg = self.segments(Fe)
+                    t = self._table[r, seg]  # (nc, R, 5)
+                    sg = np.sign(Fe)
+                    rhs = b + K @ (t[:, :, 1] * sg)
+                    Jinv = self._Jinv[self._radix @ seg]  # (R, nc, nc)
+                    Fn = np.einsum("rij,jr->ir", Jinv, rhs)
+                    if np.array_equal(self.segments(Fn), seg) and np.array_equal(
+                            np.sign(Fn) * (seg > 0), sg * (seg > 0)):
+                        break
+                    Fe = Fn
+                else:
+                    raise ConvergenceError(
+                        f"the implicit damper step did not settle at step {i} "
+                        f"(t = {i * self.dt:g} s)")
+                sg = np.sign(Fn)
+                p = t[:, :, 0] * Fn + t[:, :, 1] * sg
+                x = xl + G1 @ p
+                Y[:, :, i + 1] = cx + CG1 @ p
+                vel[:, :, i + 1] = sg * (t[:, :, 2] + (np.abs(Fn) - t[:, :, 3]) * t[:, :, 4])
+        return x, Y, vel
