@@ -38,7 +38,12 @@ import numpy as np
 from .._units import kmh_to_ms
 from .._validation import ConvergenceError, positive
 from ..dampers.blow_off import NonlinearDamper
-from ..dampers.nonlinear_dynamics import damper_channels, nonlinear_elements, with_laws
+from ..dampers.nonlinear_dynamics import (
+    Anderson,
+    damper_channels,
+    nonlinear_elements,
+    with_laws,
+)
 from ..model.assembly import assemble
 from ..model.elements import VehicleDescription
 from ..model.vehicle import Vehicle
@@ -292,8 +297,7 @@ def linearise(
         return g, sig, (vw[:npt], vu[:npt])
 
     c = np.array([law.small_amplitude_damping for law in law_list])
-    hist_x: list[np.ndarray] = []
-    hist_f: list[np.ndarray] = []
+    acc = Anderson(ANDERSON_MEMORY)
     it = 0
     while True:
         it += 1
@@ -305,20 +309,7 @@ def linearise(
             raise ConvergenceError(
                 f"equivalent linearisation did not converge in {max_iterations} iterations "
                 f"(relative change of c_eq {err:.2e} > tol={tol:g}) at {speed_kmh:g} km/h")
-        x, f = np.log(c), np.log(g) - np.log(c)
-        hist_x.append(x)
-        hist_f.append(f)
-        hist_x, hist_f = hist_x[-(ANDERSON_MEMORY + 1):], hist_f[-(ANDERSON_MEMORY + 1):]
-        if len(hist_f) > 1:
-            dF = np.array([hist_f[i + 1] - hist_f[i] for i in range(len(hist_f) - 1)]).T
-            dX = np.array([hist_x[i + 1] - hist_x[i] for i in range(len(hist_x) - 1)]).T
-            # least squares min |f - dF gamma| by its normal equations (a few columns)
-            gram = dF.T @ dF
-            gamma = np.linalg.solve(gram + 1e-14 * np.trace(gram) * np.eye(len(gram)),
-                                    dF.T @ f)
-            xn = x + f - (dX + dF) @ gamma
-        else:
-            xn = x + f
+        xn = acc.step(np.log(c), np.log(g))
         c = np.exp(xn)
     lin = with_laws(desc, {n: law.equivalent(float(ci)) for n, law, ci in zip(names, law_list, c)})
     dampers = {}

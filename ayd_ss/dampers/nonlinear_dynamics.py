@@ -305,3 +305,30 @@ class PiecewiseLinearStepper:
                 Y[:, :, i + 1] = cx + CG1 @ p
                 vel[:, :, i + 1] = sg * (t[:, :, 2] + (np.abs(Fn) - t[:, :, 3]) * t[:, :, 4])
         return x, Y, vel
+
+
+class Anderson:
+    """Anderson acceleration of a fixed point ``x = g(x)`` (type II, small memory).
+
+    Call :meth:`step` with the current iterate ``x`` and ``g(x)``; it returns the next
+    iterate, the least-squares combination of the last ``memory`` secant steps (plain
+    iteration on the first call).
+    """
+
+    def __init__(self, memory: int = 3) -> None:
+        self.memory = int(memory)
+        self._x: list[np.ndarray] = []
+        self._f: list[np.ndarray] = []
+
+    def step(self, x: np.ndarray, gx: np.ndarray) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        f = np.asarray(gx, dtype=float) - x
+        self._x = (self._x + [x])[-(self.memory + 1):]
+        self._f = (self._f + [f])[-(self.memory + 1):]
+        if len(self._f) < 2:
+            return x + f
+        dF = np.array([b - a for a, b in zip(self._f, self._f[1:])]).T
+        dX = np.array([b - a for a, b in zip(self._x, self._x[1:])]).T
+        gram = dF.T @ dF  # least squares min |f - dF gamma| by its normal equations
+        gamma = np.linalg.solve(gram + 1e-14 * np.trace(gram) * np.eye(len(gram)), dF.T @ f)
+        return x + f - (dX + dF) @ gamma
