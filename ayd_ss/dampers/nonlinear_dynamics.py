@@ -113,7 +113,7 @@ def damper_channels(desc, states, A: np.ndarray, laws: dict[str, float]) -> list
         # r' = delta_dot - rate r with delta_dot = G q_dot; the state is r / sv
         j = max(e.G, key=lambda k: abs(e.G[k]))
         sv = e.G[j] / A[i, n + names.index(j)]
-        k_s = e.law.k
+        k_s = e.law.k_s if isinstance(e.law, NonlinearDamper) else e.law.k
         out.append(DamperChannel(name, i, float(k_s * sv), float(-A[i, i]), float(c_ref)))
     return out
 
