@@ -33,6 +33,7 @@ extensions = [
     "sphinx.ext.mathjax",
     "sphinx-mathjax-offline",  # serves MathJax from _static: the browser needs no network
     "numpydoc",
+    "sphinx_codeautolink",  # names in code blocks link to their API pages
     "ayd_docs",  # this project's build steps and warning policy
     "ayd_cli",  # the CLI reference, generated from ayd_ss.cli.build_parser()
 ]
@@ -45,6 +46,10 @@ myst_heading_anchors = 3
 myst_dmath_double_inline = True
 
 # --- notebooks (myst-nb) ------------------------------------------------------------------
+# Markdown that a cell *outputs* (``_repr_markdown_`` tables) is parsed as MyST too: the
+# default, CommonMark, has no tables and would show them as raw ``| a | b |`` text.
+nb_render_markdown_format = "myst"
+
 # Every notebook is executed on every build: a failing cell or anything written to stderr
 # (a warning) fails the build under -W.
 nb_execution_mode = os.environ.get("AYD_DOCS_NB_EXECUTION", "force")
@@ -89,10 +94,19 @@ intersphinx_mapping = {
 intersphinx_timeout = 1
 nitpicky = False
 
+# --- code blocks: names link to the API reference (sphinx-codeautolink) ----------------------
+codeautolink_autodoc_inject = False
+codeautolink_concat_default = True  # the blocks of a page run in order, like a session
+codeautolink_warn_on_missing_inventory = False
+codeautolink_warn_on_failed_resolve = False
+
 # --- HTML ---------------------------------------------------------------------------------
 html_theme = "pydata_sphinx_theme"
 html_title = f"ayd_ss {release}"
 html_static_path = ["_static"]
+# readable figures (click to enlarge), room for 88 columns of code, padded result tables
+html_css_files = ["ayd.css"]
+html_js_files = ["ayd.js"]
 html_theme_options = {
     "navigation_with_keys": False,
     "show_toc_level": 2,

@@ -35,6 +35,7 @@ from ..dampers.passivity import warn_if_not_passive
 from ..excitation.delays import PadeSettings, wheelset_delay_matrices
 from ..model.assembly import assemble
 from ..model.elements import Coordinate, Element, OutputPoint, VehicleDescription
+from ..model.vehicle import _DEFAULT  # "no damper given": the vertical model's Maxwell damper
 from .parameters import LateralParameters
 
 __all__ = ["LateralVehicle", "lateral_description", "lateral_system", "COORDINATES",
@@ -137,7 +138,6 @@ def _contact_matrices(p: LateralParameters):
     return S, Kc, R, T
 
 
-_DEFAULT = object()  # "no damper given": the vertical model's Maxwell damper
 
 
 @dataclass(frozen=True, eq=False, init=False)

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from .._html import html_table
 from .vehicle import Vehicle
 
 __all__ = ["Mode", "ModalResult", "modal_analysis", "CARBODY_MODES", "carbody_modes"]
@@ -103,14 +104,13 @@ class ModalResult:
         return "\n".join(lines)
 
     def _repr_html_(self) -> str:
-        rows = "".join(
-            f"<tr><td>{n}</td><td>{m.frequency_hz:.3f}</td><td>{m.natural_frequency_hz:.3f}"
-            f"</td><td>{m.damping_ratio:.4f}</td><td>{m.eigenvalue.real:.4g}"
-            f"{m.eigenvalue.imag:+.4g}j</td></tr>" for n, m in self.modes.items())
+        rows = [(n, f"{m.frequency_hz:.3f}", f"{m.natural_frequency_hz:.3f}",
+                 f"{m.damping_ratio:.4f}", f"{m.eigenvalue.real:.4g}{m.eigenvalue.imag:+.4g}j")
+                for n, m in self.modes.items()]
+        table = html_table(["mode", "damped f (Hz)", "natural f (Hz)", "damping ratio",
+                            "eigenvalue (rad/s)"], rows)
         return ("<p>Carbody modes (identified by kinetic-energy participation)</p>"
-                "<table><tr><th>mode</th><th>damped f (Hz)</th><th>natural f (Hz)</th>"
-                f"<th>damping ratio</th><th>eigenvalue (rad/s)</th></tr>{rows}</table>"
-                f"<p>{len(self.eigenvalues)} eigenvalues in all.</p>")
+                f"{table}<p>{len(self.eigenvalues)} eigenvalues in all.</p>")
 
 
 def modal_analysis(vehicle: Vehicle | None = None) -> ModalResult:

@@ -8,6 +8,7 @@ from functools import cached_property, lru_cache
 
 import control as ct
 
+from .._html import html_table
 from .._units import mounting_angle_deg
 from .._validation import in_range, nonnegative
 from ..dampers import DamperModel, Maxwell
@@ -29,7 +30,21 @@ def _table2() -> VehicleParameters:
 
 
 _PAPER_CARBODY = Carbody()
-_DEFAULT = object()  # "no damper given": the paper's Maxwell damper
+
+
+class _PaperDamper:
+    """The default of ``damper=``: no damper given, so the paper's Maxwell(1e7, 5e5)."""
+
+    __slots__ = ()
+
+    def __repr__(self) -> str:  # what the signature shows in help() and the API pages
+        return "Maxwell(1e7, 5e5)"
+
+    def __reduce__(self):  # one instance, also after pickling (worker processes)
+        return "_DEFAULT"
+
+
+_DEFAULT = _PaperDamper()
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -275,6 +290,11 @@ class Vehicle:
         """The vehicle built with :func:`control.interconnect` from element subsystems."""
         return build_interconnect(self.description)
 
+    def plot_layout(self, ax=None):
+        """Draw this vehicle's model (:func:`ayd_ss.model.drawing.plot_layout`); the axes."""
+        from .drawing import plot_layout
+        return plot_layout(self, ax=ax)
+
     def _repr_html_(self) -> str:
         m = self.matrices
         if self.damper is None:
@@ -297,9 +317,7 @@ class Vehicle:
             ("inputs", ", ".join(m.inputs)),
             ("outputs", ", ".join(m.outputs)),
         ]
-        body = "".join(f"<tr><th style='text-align:left'>{k}</th><td style='text-align:left'>"
-                       f"{v}</td></tr>" for k, v in rows)
-        return f"<b>Vehicle</b><table>{body}</table>"
+        return f"<b>Vehicle</b>{html_table(None, rows, row_headers=True)}"
 
 
 def _fmt(value) -> str:

@@ -109,6 +109,8 @@ def write(project: str) -> Path:
             _, kind, key = n.split(":", 2)
             lines.append(f"{key} std:{kind} -1 {uri.replace('$', key)} {role}\n")
         else:
+            # Sphinx expands "$" only at the end of a uri: spell any other out
+            uri = uri if uri.endswith("$") else uri.replace("$", n)
             lines.append(f"{n} py:{role} 1 {uri} -\n")
     body = "".join(lines)
     head = (f"# Sphinx inventory version 2\n# Project: {project}\n# Version: {version}\n"
