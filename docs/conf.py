@@ -99,6 +99,9 @@ codeautolink_autodoc_inject = False
 codeautolink_concat_default = True  # the blocks of a page run in order, like a session
 codeautolink_warn_on_missing_inventory = False
 codeautolink_warn_on_failed_resolve = False
+# A block whose HTML codeautolink cannot match to its source (a doctest whose "# doctest:"
+# flags Sphinx trims, an IPython cell) is shown without links; that is all it means.
+suppress_warnings = ["codeautolink.match_block"]
 
 # --- HTML ---------------------------------------------------------------------------------
 html_theme = "pydata_sphinx_theme"

@@ -1,0 +1,161 @@
+"""The built documentation site, read as HTML: links, cross-references and markup.
+
+* every internal link and resource resolves (the file, and the ``#fragment`` in it);
+* every link into another project's documentation (intersphinx, from the offline
+  inventories in ``docs/_intersphinx``) is a URL that the inventory lists, spelled out
+  (Sphinx expands ``$`` only at the end of an inventory URI, so a ``generated/$.html``
+  entry used to give dead links such as ``.../generated/$.html``);
+* no page shows raw Markdown table markup (``| a | b |`` lines, ``|---|`` rules) as text.
+
+The site is ``docs/_build/html`` (``.ci/run`` builds it before the tests; outside CI the
+``site`` fixture of ``test_browser.py`` builds it when missing).
+"""
+
+from __future__ import annotations
+
+import re
+import zlib
+from html.parser import HTMLParser
+from pathlib import Path
+
+import pytest
+
+from tests.test_browser import broken_links, site  # noqa: F401  (site is a fixture)
+
+ROOT = Path(__file__).resolve().parents[1]
+INVENTORIES = ROOT / "docs" / "_intersphinx"
+# base URL of each offline inventory, as in docs/conf.py's intersphinx_mapping
+_CONF = (ROOT / "docs" / "conf.py").read_text(encoding="utf-8")
+BASES = dict(re.findall(r'"(\w+)": "(https://[^"]+/)"', _CONF))
+_ROW = re.compile(r"^\s*\|.*\|.*\|\s*$|^\s*\|?\s*:?-{3,}:?\s*\|")
+_BLOCK = {"p", "div", "li", "tr", "br", "h1", "h2", "h3", "h4", "section", "table"}
+_SKIP = {"pre", "code", "script", "style", "textarea"}
+
+
+def inventory_urls() -> set[str]:
+    """Every URL the offline inventories point to (the ``$`` abbreviation expanded)."""
+    urls = set()
+    for name, base in BASES.items():
+        data = (INVENTORIES / f"{name}.inv").read_bytes()
+        body = zlib.decompress(data.split(b"zlib.\n", 1)[1]).decode()
+        for line in body.splitlines():
+            m = re.match(r"(\S+)\s+\S+:\S+\s+-?\d+\s+(\S+)", line)
+            if m:
+                key, uri = m.groups()
+                urls.add(base + (uri[:-1] + key if uri.endswith("$") else uri))
+    return urls
+
+
+class _Page(HTMLParser):
+    """External links, and the text outside code, scripts and rendered math."""
+
+    def __init__(self):
+        super().__init__()
+        self.external: list[str] = []
+        self.text: list[str] = []
+        self._skip = 0
+        self._stack: list[bool] = []
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "a" and (a.get("href") or "").startswith(("http://", "https://")):
+            self.external.append(a["href"])
+        if tag in _BLOCK:
+            self.text.append("\n")
+        if tag in ("br", "img", "meta", "link", "input", "hr", "wbr", "source"):
+            return  # void elements have no end tag
+        skip = tag in _SKIP or "math" in (a.get("class") or "").split()
+        self._stack.append(skip)
+        self._skip += skip
+
+    def handle_endtag(self, tag):
+        if self._stack:
+            self._skip -= self._stack.pop()
+
+    def handle_data(self, data):
+        if not self._skip:
+            self.text.append(data)
+
+
+def read_page(path: Path) -> _Page:
+    p = _Page()
+    p.feed(path.read_text(encoding="utf-8", errors="replace"))
+    return p
+
+
+def raw_table_lines(page: _Page) -> list[str]:
+    return [ln.strip() for ln in "".join(page.text).splitlines() if _ROW.match(ln)]
+
+
+def bad_references(page: _Page, known: set[str]) -> list[str]:
+    bad = []
+    for href in page.external:
+        if "$" in href:
+            bad.append(f"{href} (an unexpanded '$')")
+        elif any(href.startswith(base) for base in BASES.values()) and href not in known:
+            bad.append(f"{href} (not in the offline inventories)")
+    return bad
+
+
+def _pages(site: Path) -> list[Path]:  # noqa: F811
+    return sorted(p for p in site.rglob("*.html") if "_static" not in p.relative_to(site).parts)
+
+
+# ---------------------------------------------------------------------------------------
+# The checkers can fail
+# ---------------------------------------------------------------------------------------
+def test_checkers_find_raw_tables_and_dead_references(tmp_path):
+    page = tmp_path / "p.html"
+    page.write_text(
+        "<p>| k (N/m) | point | NMV |</p><p>|---|---|</p><pre>| in code | is fine |</pre>"
+        "<span class='math'>\\lvert a | b | c \\rvert</span>"
+        "<p><a href='https://python-control.readthedocs.io/en/latest/generated/$.html'>x</a>"
+        "<a href='https://numpy.org/doc/stable/reference/generated/numpy.nothing.html'>y</a>"
+        "<a href='https://example.org/a'>z</a></p>")
+    parsed = read_page(page)
+    assert raw_table_lines(parsed) == ["| k (N/m) | point | NMV |", "|---|---|"]
+    bad = bad_references(parsed, inventory_urls())
+    assert len(bad) == 2 and "'$'" in bad[0] and "not in the offline" in bad[1]
+
+
+def test_inventories_spell_out_every_url():
+    urls = inventory_urls()
+    assert len(urls) > 50
+    assert not [u for u in urls if "$" in u]
+    assert "https://python-control.readthedocs.io/en/latest/generated/control.StateSpace.html" \
+        in urls
+
+
+# ---------------------------------------------------------------------------------------
+# The built site
+# ---------------------------------------------------------------------------------------
+def test_no_dead_internal_links(site):  # noqa: F811
+    cache: dict = {}
+    pages = _pages(site)
+    assert len(pages) > 20
+    bad = [f"{p.relative_to(site)}: {b}" for p in pages for b in broken_links(p, site, cache)]
+    assert not bad, f"{len(bad)} dead internal links, e.g. {bad[:10]}"
+
+
+def test_cross_references_resolve_to_inventory_targets(site):  # noqa: F811
+    known = inventory_urls()
+    bad, n = [], 0
+    for p in _pages(site):
+        page = read_page(p)
+        n += sum(any(h.startswith(b) for b in BASES.values()) for h in page.external)
+        bad += [f"{p.relative_to(site)}: {b}" for b in bad_references(page, known)]
+    assert n > 20, f"only {n} links into other projects' documentation"
+    assert not bad, f"{len(bad)} dead cross-references, e.g. {bad[:10]}"
+
+
+def test_no_raw_table_markup(site):  # noqa: F811
+    bad = [f"{p.relative_to(site)}: {line[:100]}" for p in _pages(site)
+           for line in raw_table_lines(read_page(p))]
+    assert not bad, f"{len(bad)} lines of raw table markup, e.g. {bad[:10]}"
+
+
+@pytest.mark.parametrize("page", ["notebooks/03_paper_study.html", "guide/comfort.html",
+                                  "validation.html"])
+def test_tables_render(site, page):  # noqa: F811
+    html = (site / page).read_text(encoding="utf-8")
+    assert html.count("<table") >= 1, f"{page} has no table"
