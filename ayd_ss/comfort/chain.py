@@ -10,7 +10,7 @@ a test holds them equal.
 
 from __future__ import annotations
 
-import control as ct
+from ayd_ss._lazy import control as ct
 import numpy as np
 
 from .._units import kmh_to_ms

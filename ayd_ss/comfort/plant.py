@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from types import MappingProxyType
 
-import control as ct
+from ayd_ss._lazy import control as ct
 import numpy as np
 
 from .._validation import UnstableSystemError

@@ -39,7 +39,8 @@ from dataclasses import asdict, dataclass
 from functools import lru_cache
 from typing import Any, ClassVar, NamedTuple
 
-import control as ct
+from ayd_ss._lazy import control as ct
+from ayd_ss._lazy import is_statespace
 import numpy as np
 
 from .._validation import check_stable
@@ -199,7 +200,7 @@ def _reordered(sys: ct.StateSpace, what: str) -> tuple[np.ndarray, ...]:
 
 def _checked_matrices(law: ct.StateSpace | LawMatrices, what: str) -> LawMatrices:
     """Signals, time base, shapes, finiteness and stability of one realisation."""
-    if isinstance(law, ct.StateSpace):
+    if is_statespace(law):
         if not ct.isctime(law, strict=False) or (law.dt not in (0, None)):
             raise ValueError(
                 f"{what} has dt={law.dt!r}: expected a continuous-time system (dt=0)")
@@ -301,7 +302,7 @@ def law_matrices(law: DamperModel | ct.StateSpace, *, what: str = "damper") -> L
                 raise
             raise ValueError(str(exc).replace("{what}", what)) from None
         return _checked_matrices(raw, what)
-    if isinstance(law, ct.StateSpace):
+    if is_statespace(law):
         return _checked_matrices(law, what)
     raise ValueError(
         f"{what}={law!r} is not allowed: expected a DamperModel or a control.StateSpace "
@@ -331,7 +332,7 @@ def law_statespace(law: DamperModel | ct.StateSpace, *, what: str = "damper") ->
         As :func:`law_matrices`.
     """
     m = law_matrices(law, what=what)
-    if isinstance(law, ct.StateSpace) and tuple(law.input_labels) == LAW_INPUTS:
+    if is_statespace(law) and tuple(law.input_labels) == LAW_INPUTS:
         return law
     return _statespace_of(m)
 

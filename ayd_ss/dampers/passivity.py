@@ -36,7 +36,7 @@ import warnings
 from dataclasses import dataclass, fields
 from functools import lru_cache
 
-import control as ct
+from ayd_ss._lazy import control as ct
 import numpy as np
 import scipy.linalg
 import scipy.optimize

@@ -59,7 +59,7 @@ import math
 from dataclasses import dataclass, replace
 from functools import cache
 
-import control as ct
+from ayd_ss._lazy import control as ct
 import numpy as np
 
 from .._validation import as_float, nonnegative, positive, positive_int

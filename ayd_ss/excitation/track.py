@@ -37,7 +37,7 @@ import math
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
-import control as ct
+from ayd_ss._lazy import control as ct
 import numpy as np
 
 from .._validation import positive

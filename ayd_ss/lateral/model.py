@@ -24,7 +24,7 @@ import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
-import control as ct
+from ayd_ss._lazy import control as ct
 import numpy as np
 
 from .._units import mounting_angle_deg

@@ -37,7 +37,7 @@ from itertools import chain
 from types import MappingProxyType
 from typing import NamedTuple
 
-import control as ct
+from ayd_ss._lazy import control as ct
 import numpy as np
 
 from ..dampers._base import DamperModel, LawMatrices, _cached_matrices, law_matrices

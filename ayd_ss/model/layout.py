@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from types import MappingProxyType
 
-import control as ct
+from ayd_ss._lazy import control as ct
 
 from .._validation import as_float
 from ..dampers import DamperModel, KelvinVoigt

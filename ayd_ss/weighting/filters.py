@@ -32,7 +32,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import control as ct
+from ayd_ss._lazy import control as ct
 import numpy as np
 
 from .._validation import one_of, positive

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 
-import control as ct
+from ayd_ss._lazy import control as ct
 import numpy as np
 
 from .filters import EN12299_WA, _biquad, _series, _wa_sections
