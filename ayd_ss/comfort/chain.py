@@ -10,9 +10,9 @@ a test holds them equal.
 
 from __future__ import annotations
 
-from ayd_ss._lazy import control as ct
 import numpy as np
 
+from .._lazy import control as ct
 from .._units import kmh_to_ms
 from .._validation import one_of
 from ..excitation.delays import PadeSettings, wheelset_delay_matrices, wheelset_delays

@@ -27,9 +27,9 @@ from dataclasses import dataclass
 from functools import lru_cache
 from types import MappingProxyType
 
-from ayd_ss._lazy import control as ct
 import numpy as np
 
+from .._lazy import control as ct
 from .._validation import UnstableSystemError
 from ..model.assembly import StateSpaceMatrices, assemble
 from ..model.elements import VehicleDescription

@@ -39,10 +39,10 @@ from dataclasses import asdict, dataclass
 from functools import lru_cache
 from typing import Any, ClassVar, NamedTuple
 
-from ayd_ss._lazy import control as ct
-from ayd_ss._lazy import is_statespace
 import numpy as np
 
+from .._lazy import control as ct
+from .._lazy import is_statespace
 from .._validation import check_stable
 
 __all__ = [

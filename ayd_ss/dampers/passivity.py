@@ -36,11 +36,11 @@ import warnings
 from dataclasses import dataclass, fields
 from functools import lru_cache
 
-from ayd_ss._lazy import control as ct
 import numpy as np
 import scipy.linalg
 import scipy.optimize
 
+from .._lazy import control as ct
 from .._validation import one_of
 from ._base import DamperModel, law_matrices
 

@@ -59,9 +59,9 @@ import math
 from dataclasses import dataclass, replace
 from functools import cache
 
-from ayd_ss._lazy import control as ct
 import numpy as np
 
+from .._lazy import control as ct
 from .._validation import as_float, nonnegative, positive, positive_int
 
 __all__ = [

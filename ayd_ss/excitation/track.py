@@ -37,9 +37,9 @@ import math
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
-from ayd_ss._lazy import control as ct
 import numpy as np
 
+from .._lazy import control as ct
 from .._validation import positive
 
 __all__ = ["TRACK_QUALITY", "TrackSpectrum", "track_spectrum", "TrackSpectrumProtocol",

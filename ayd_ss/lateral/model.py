@@ -24,9 +24,9 @@ import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
-from ayd_ss._lazy import control as ct
 import numpy as np
 
+from .._lazy import control as ct
 from .._units import mounting_angle_deg
 from .._validation import positive
 from ..dampers import DamperModel, KelvinVoigt, Maxwell

@@ -37,9 +37,9 @@ from itertools import chain
 from types import MappingProxyType
 from typing import NamedTuple
 
-from ayd_ss._lazy import control as ct
 import numpy as np
 
+from .._lazy import control as ct
 from ..dampers._base import DamperModel, LawMatrices, _cached_matrices, law_matrices
 from ..dampers.reduction import FAST_RATE, Residualisation, StiffLawError, residualise
 from .elements import VehicleDescription

@@ -20,8 +20,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
-from ayd_ss._lazy import control as ct
-
+from .._lazy import control as ct
 from .._validation import positive
 from ..dampers import DamperModel
 

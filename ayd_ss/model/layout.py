@@ -21,8 +21,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from types import MappingProxyType
 
-from ayd_ss._lazy import control as ct
-
+from .._lazy import control as ct
 from .._validation import as_float
 from ..dampers import DamperModel, KelvinVoigt
 from .bending import Carbody, bending_modes

@@ -6,8 +6,7 @@ import math
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
 
-from ayd_ss._lazy import control as ct
-
+from .._lazy import control as ct
 from .._units import mounting_angle_deg
 from .._validation import in_range, nonnegative
 from ..dampers import DamperModel, Maxwell

@@ -32,9 +32,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ayd_ss._lazy import control as ct
 import numpy as np
 
+from .._lazy import control as ct
 from .._validation import one_of, positive
 
 __all__ = [

@@ -15,9 +15,9 @@ from __future__ import annotations
 
 import math
 
-from ayd_ss._lazy import control as ct
 import numpy as np
 
+from .._lazy import control as ct
 from .filters import EN12299_WA, _biquad, _series, _wa_sections
 
 __all__ = ["WD_F3", "WD_F4", "WD_Q4", "wd_matrices", "wd", "wd_response"]
