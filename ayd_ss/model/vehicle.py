@@ -6,9 +6,8 @@ import math
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
 
-import control as ct
-
 from .._html import html_table
+from .._lazy import control as ct
 from .._units import mounting_angle_deg
 from .._validation import in_range, nonnegative
 from ..dampers import DamperModel, Maxwell
