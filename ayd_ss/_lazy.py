@@ -14,7 +14,7 @@ import importlib
 import sys
 from types import ModuleType
 
-__all__ = ["control", "is_statespace", "is_lti", "pyplot"]
+__all__ = ["control", "is_statespace", "is_lti", "pyplot", "scipy_signal"]
 
 
 class _LazyModule(ModuleType):
@@ -44,6 +44,9 @@ control = _LazyModule("control")
 
 pyplot = _LazyModule("matplotlib.pyplot")
 """``matplotlib.pyplot``, imported on first use."""
+
+scipy_signal = _LazyModule("scipy.signal")
+"""``scipy.signal`` (about 1 s to import), imported on first use."""
 
 
 def is_statespace(obj: object) -> bool:

@@ -6,11 +6,11 @@ standard method (:mod:`ayd_ss.comfort.standard_method`).
 
 from __future__ import annotations
 
-from scipy.stats import norm
-
 __all__ = ["Z95", "nmv_from_rms"]
 
-Z95 = float(norm.ppf(0.95))
+# A literal (it is scipy.special.ndtri(0.95) to the last bit; a test checks it) so that
+# importing the comfort formulas does not import scipy.stats.
+Z95 = 1.6448536269514722
 """``Phi^-1(0.95) = 1.6448536...``, the Gaussian 95th-percentile factor."""
 
 

@@ -19,7 +19,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.signal import welch
 
 from .tabulated import TabulatedSpectrum, _read_columns, fit_track_psd
 
@@ -66,6 +65,8 @@ def profile_psd(distance, irregularity, *, nperseg: int | None = None
         nperseg = max(64, 2 ** int(math.floor(math.log2(x.size / 8))) if x.size >= 512 else 64)
     if isinstance(nperseg, bool) or not 16 <= int(nperseg) <= x.size:
         raise ValueError(f"nperseg={nperseg!r} is not allowed: expected 16 ... {x.size}")
+    from scipy.signal import welch  # imported here: scipy.signal takes ~1 s to import
+
     f, P = welch(z, fs=1.0 / step, window="hann", nperseg=int(nperseg), detrend="linear",
                  scaling="density")
     # bins below 2 cycles per segment are biased low by the per-segment detrend and window

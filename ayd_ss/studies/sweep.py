@@ -108,11 +108,11 @@ from ..comfort.model import Z95, ComfortModel
 from ..dampers import DamperModel, Maxwell, damper_from_params
 from ..dampers.registry import damper_label
 from ..excitation.track import TrackSpectrum
-from ..model.parameters import VehicleParameters
-from ..model.vehicle import Vehicle
 from ..io import sweep_store as _store
 from ..io.sweep_store import atomic_write as _atomic_write
 from ..io.sweep_store import encode_text
+from ..model.parameters import VehicleParameters
+from ..model.vehicle import Vehicle
 from ._workers import as_executor, process_pool, stop_pool
 
 __all__ = ["sweep", "run_sweep", "SweepSpec", "Execution", "chunk_layout", "load_sweep",

@@ -28,8 +28,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import linalg, signal
+from scipy import linalg
 
+from .._lazy import scipy_signal as signal
 from .._validation import one_of, positive
 
 __all__ = [

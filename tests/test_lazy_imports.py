@@ -1,0 +1,70 @@
+"""``import ayd_ss`` and the CLI's quick commands load no plotting or control package.
+
+python-control imports ``matplotlib.pyplot`` and ``scipy.signal`` (together about 2.5 s
+on a 2-core machine); the closed-form comfort path needs neither, so they are imported
+where a ``StateSpace`` or a figure is made (``ayd_ss._lazy``).
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+HEAVY = ("control", "matplotlib", "matplotlib.pyplot", "scipy.signal", "scipy.stats",
+         "xarray", "ipywidgets")
+
+PROBE = """
+import json, sys, io, contextlib
+{body}
+print(json.dumps({{m: m in sys.modules for m in {heavy!r}}}))
+"""
+
+
+def _loaded(body: str) -> dict[str, bool]:
+    code = PROBE.format(body=body, heavy=HEAVY)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, timeout=300)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def test_import_loads_no_heavy_package():
+    loaded = _loaded("import ayd_ss")
+    assert not any(loaded.values()), {m for m, v in loaded.items() if v}
+
+
+@pytest.mark.parametrize("argv", [["nmv", "--speed", "300"], ["eig"]])
+def test_quick_commands_load_no_heavy_package(argv):
+    body = ("from ayd_ss.cli import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            f"    assert main({argv!r}) == 0")
+    loaded = _loaded(body)
+    assert not any(loaded.values()), {m for m, v in loaded.items() if v}
+
+
+def test_statespace_still_returned():
+    # the lazy module is python-control itself once used
+    import control as ct
+
+    from ayd_ss import Vehicle
+
+    assert isinstance(Vehicle().system(), ct.StateSpace)
+
+
+def test_is_statespace_without_control_loaded():
+    from ayd_ss._lazy import is_statespace
+
+    assert not is_statespace(object())
+    import control as ct
+
+    assert is_statespace(ct.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]))
+
+
+def test_z95_is_the_gaussian_quantile():
+    from scipy.special import ndtri
+
+    from ayd_ss.comfort.formulas import Z95
+
+    assert Z95 == float(ndtri(0.95))
