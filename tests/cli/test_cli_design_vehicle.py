@@ -21,7 +21,8 @@ ARGS = ["design", "--speed", "200", "--min-critical-speed", "200", "--n", "3", "
 def _manchester_with_lateral(tmp_path):
     text = (resources.files("ayd_ss") / "data" / "vehicles" / "manchester.toml").read_text()
     f = tmp_path / "manchester_lat.toml"
-    f.write_text(text + "\n[lateral]\nconicity = 0.3\n")
+    assert "\nconicity = 0.15 " in text
+    f.write_text(text.replace("\nconicity = 0.15 ", "\nconicity = 0.3 "))
     return f
 
 
@@ -43,7 +44,8 @@ def test_design_takes_the_vertical_vehicle_from_the_file(tmp_path, capsys):
     ks = np.logspace(6, 8, 3)
     cs = np.logspace(5, np.log10(5e6), 3)
     vc = design_map(ks, cs, speed_kmh=200.0, point="B1",
-                    params=LateralParameters(conicity=0.3))["critical_speed_kmh"].values
+                    params=LateralParameters(conicity=0.3, mc=32000.0, mb=2615.0, Icz=1.97e6)
+                    )["critical_speed_kmh"].values
     grid = np.array([[_nmv(man, k, c, "B1") for c in cs] for k in ks])
     masked = np.where(vc >= 200.0, grid, np.inf)
     i, j = np.unravel_index(np.argmin(masked), masked.shape)

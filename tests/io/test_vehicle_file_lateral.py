@@ -120,8 +120,22 @@ def test_vehicle_show_prints_the_lateral_model(tmp_path, capsys):
     assert main(["vehicle", "show", str(f), "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["lateral"] == asdict(load_lateral(f))
-    assert main(["vehicle", "show", "manchester", "--json"]) == 0
+    plain = tmp_path / "plain.toml"
+    plain.write_text("[parameters]\nmc = 30000.0\n")
+    assert main(["vehicle", "show", str(plain), "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["lateral"] is None
+    assert main(["vehicle", "show", str(plain)]) == 0
+    assert "lateral model: none" in capsys.readouterr().out
+
+
+def test_packaged_manchester_coach_has_its_own_lateral_masses():
+    """Iwnicki (1998) vehicle 1: carbody 32 t, bogie frame 2.615 t (yaw 3067 kg m^2),
+    wheelset 1.813 t (yaw 1120 kg m^2), 19 m pivot spacing, 2.56 m wheelbase."""
+    lat = load_lateral("manchester")
+    assert (lat.mc, lat.mb, lat.Ibz, lat.mw, lat.Iwz) == (32000.0, 2615.0, 3067.0, 1813.0,
+                                                          1120.0)
+    assert (2 * lat.ac, 2 * lat.ab) == (19.0, 2.56)
+    assert lat.Icz == load_vehicle("manchester").params.Jc
 
 
 @pytest.mark.parametrize("text", ["", "\n\n", "# only a comment\n", "  \n# a\n\n"])
