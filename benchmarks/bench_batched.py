@@ -39,7 +39,7 @@ import numpy as np
 
 import ayd_ss
 from ayd_ss import Vehicle, nmv_gradient, nmv_many
-from ayd_ss.comfort.batched import batch_variances, grid_variances
+from ayd_ss.comfort.batched import batch_variances, grid_variances, nmv_many_result
 from ayd_ss.comfort.model import ComfortModel
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -101,8 +101,8 @@ def main() -> None:
     for n in (10_000, 100_000):
         v, k, c, a = draw(n)
         for workers in (1, 2):
-            res, wall, cpu = timed(lambda w=workers, x=(v, k, c, a): nmv_many(
-                *x, workers=w, full=True))
+            res, wall, cpu = timed(lambda w=workers, x=(v, k, c, a): nmv_many_result(
+                *x, workers=w))
             line(f"nmv_many N={n} workers={workers}, wall", n / wall, "cfg/s", base_wall,
                  "per-call")
             line(f"nmv_many N={n} workers={workers}, CPU", n / cpu, "cfg/CPU-s", base_cpu,

@@ -77,6 +77,7 @@ from .template import (
 )
 
 __all__ = ["MaxwellBatch", "maxwell_batch", "reduced_batch", "BatchResult", "nmv_many",
+           "nmv_many_result",
            "batch_variances", "index_names", "VehicleLayout", "DescribedLayout", "as_layout",
            "GridVariances", "grid_variances"]
 
@@ -97,7 +98,7 @@ def __getattr__(name: str):
 
 @dataclass(frozen=True)
 class BatchResult:
-    """What :func:`nmv_many` computed (with ``full=True``).
+    """What :func:`nmv_many_result` computed.
 
     Attributes
     ----------
@@ -292,7 +293,7 @@ def nmv_many(
     workers : int
         Threads (1 = this thread only).
     full : bool
-        Return a :class:`BatchResult` (values, RMS, which configurations fell back).
+        Deprecated: use :func:`nmv_many_result` for a :class:`BatchResult`.
 
     Returns
     -------
@@ -320,10 +321,52 @@ def nmv_many(
     Another vehicle: the Manchester coach (rigid carbody) with the dampers of each row.
 
     >>> from ayd_ss import load_vehicle
-    >>> res = nmv_many(200.0, k=[1e7, 2e7], c=5e5, vehicle=load_vehicle("manchester"),
-    ...                full=True)
-    >>> res.values.shape, res.points
-    ((2, 3), ('C', 'B1', 'B2'))
+    >>> v = nmv_many(200.0, k=[1e7, 2e7], c=5e5, vehicle=load_vehicle("manchester"))
+    >>> v.shape
+    (2, 3)
+    """
+    if full:
+        warnings.warn("nmv_many(full=True) is deprecated: use nmv_many_result(...), which "
+                      "returns a BatchResult", DeprecationWarning, stacklevel=2)
+        return nmv_many_result(speed_kmh, k, c, alpha_deg, anti_yaw=anti_yaw,
+                               vehicle=vehicle, track=track, index=index, workers=workers)
+    return nmv_many_result(speed_kmh, k, c, alpha_deg, anti_yaw=anti_yaw, vehicle=vehicle,
+                           track=track, index=index, workers=workers).values
+
+
+def nmv_many_result(
+    speed_kmh,
+    k=1e7,
+    c=5e5,
+    alpha_deg=10.0,
+    *,
+    anti_yaw=True,
+    vehicle=None,
+    track="low",
+    index: str = "nmv",
+    workers: int = 1,
+) -> BatchResult:
+    """:func:`nmv_many` with the weighted RMS and the configurations that fell back.
+
+    Parameters
+    ----------
+    speed_kmh, k, c, alpha_deg, anti_yaw, vehicle, track, index, workers
+        As :func:`nmv_many`.
+
+    Returns
+    -------
+    BatchResult
+        ``values`` (..., npoints) as :func:`nmv_many`, ``rms``, ``fallback``, ``points``.
+
+    Examples
+    --------
+    The Manchester coach (rigid carbody) with the dampers of each row:
+
+    >>> from ayd_ss import load_vehicle
+    >>> res = nmv_many_result(200.0, k=[1e7, 2e7], c=5e5,
+    ...                       vehicle=load_vehicle("manchester"))
+    >>> res.values.shape, res.points, res.n_fallback
+    ((2, 3), ('C', 'B1', 'B2'), 0)
     """
     weighting, from_rms = _index(index)
     if weighting not in WEIGHTINGS:  # pragma: no cover - registry consistency
@@ -349,16 +392,14 @@ def nmv_many(
                                           vehicle=layout, track=track,
                                           weighting=weighting, workers=workers)
     if not ay.all():  # no dampers: one vehicle, batched over speeds
-        m = _no_damper_model(layout, weighting)
+        m = _no_damper_model(layout, weighting, get_options())
         var[~ay] = m.variances_batch(v_ms[~ay], track)[0]
     rms = np.sqrt(var)
     values = from_rms(rms).reshape(shape + (len(t.points),))
-    if not full:
-        return values
     return BatchResult(values, rms.reshape(values.shape), fb.reshape(shape), t.points,
                        index, weighting)
 
 
 @lru_cache(maxsize=8)
-def _no_damper_model(layout, weighting: str) -> ComfortModel:
-    return ComfortModel(layout.model(None, 0.0), weighting=weighting)
+def _no_damper_model(layout, weighting: str, policy) -> ComfortModel:
+    return ComfortModel(layout.model(None, 0.0), weighting=weighting, policy=policy)

@@ -134,9 +134,10 @@ class NMVResult:
         What was computed (``track_A`` is None for a spectrum without a coefficient ``A``).
     center, front, rear : float
         NMV_z at C, B1 and B2 (properties; AttributeError if the vehicle lacks the point).
-    rms, rms_unweighted : dict
-        Weighted and unweighted RMS (m/s^2) keyed ``center/front/rear`` for C/B1/B2 and
-        by name for other points.
+    rms, rms_unweighted : PointMap
+        Weighted and unweighted RMS (m/s^2) keyed by the description's point names (C,
+        B1, B2 for the reference), in row order; the aliases ``center``, ``front``,
+        ``rear`` are accepted on lookup.
     """
 
     points: PointMap
@@ -169,12 +170,12 @@ class NMVResult:
         return self._ref("rear")
 
     @property
-    def rms(self) -> dict[str, float]:
-        return {_LABEL.get(n, n): p.rms for n, p in self.points.items()}
+    def rms(self) -> PointMap:
+        return PointMap((n, p.rms) for n, p in self.points.items())
 
     @property
-    def rms_unweighted(self) -> dict[str, float]:
-        return {_LABEL.get(n, n): p.rms_unweighted for n, p in self.points.items()}
+    def rms_unweighted(self) -> PointMap:
+        return PointMap((n, p.rms_unweighted) for n, p in self.points.items())
 
     def to_dict(self) -> dict:
         """JSON form used by ``ayd-ss nmv --json``.
@@ -186,7 +187,9 @@ class NMVResult:
         out: dict = {a: self.points[n].nmv for a, n in REFERENCE_POINTS.items()
                      if n in self.points}
         out.update({
-            "rms": self.rms, "rms_unweighted": self.rms_unweighted,
+            "rms": {_LABEL.get(n, n): p.rms for n, p in self.points.items()},
+            "rms_unweighted": {_LABEL.get(n, n): p.rms_unweighted
+                               for n, p in self.points.items()},
             "comfort": {_LABEL.get(n, n): p.comfort for n, p in self.points.items()},
             "points": {n: p.to_dict() for n, p in self.points.items()},
             "speed_kmh": self.speed_kmh, "track_A": self.track_A, "method": self.method,
@@ -608,8 +611,10 @@ def nmv(
     --------
     >>> from ayd_ss import nmv
     >>> res = nmv(300.0, k=1e7, c=5e5)
-    >>> sorted(res.rms)
-    ['center', 'front', 'rear']
+    >>> list(res.rms)
+    ['C', 'B1', 'B2']
+    >>> res.rms["center"] == res.rms["C"]
+    True
     """
     veh = Vehicle.from_paper(k, c, alpha_deg, anti_yaw=anti_yaw)
     return evaluate(veh, speed_kmh, track=track, method=method, weighting=weighting, pade=pade)

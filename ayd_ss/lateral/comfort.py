@@ -50,7 +50,6 @@ LATERAL_TRACK_QUALITY = {"low": 6.125e-7, "high": 2.119e-7}
 """ORE B176 alignment coefficients ``A_a`` (rad m) by track quality."""
 Z95 = 1.6448536269514722
 """``Phi^-1(0.95)``: the Gaussian 95th percentile in units of the RMS."""
-_POINT_KEYS = {"C": "center", "B1": "front", "B2": "rear"}
 
 
 def lateral_spectrum(track: str | float | TrackSpectrum = "low") -> TrackSpectrum:
@@ -250,7 +249,7 @@ def lateral_comfort(
     vw, vu = lateral_variances(veh, v, track, method=method)[point]
     res = nmv(speed_kmh, k=k, c=c, alpha_deg=alpha_deg, anti_yaw=anti_yaw,
               track=vertical_track)
-    azw = float(res.rms[_POINT_KEYS[point]])
+    azw = float(res.rms[point])
     ayw = math.sqrt(vw)
     return LateralComfort(point, float(speed_kmh), ayw, math.sqrt(vu), azw, 6 * Z95 * ayw,
                           6 * Z95 * azw, 6 * Z95 * math.hypot(ayw, azw))

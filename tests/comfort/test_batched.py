@@ -10,7 +10,7 @@ import pytest
 
 from ayd_ss import Vehicle, VehicleParameters, nmv, nmv_many
 from ayd_ss.comfort import batched
-from ayd_ss.comfort.batched import maxwell_batch, reduced_batch
+from ayd_ss.comfort.batched import maxwell_batch, nmv_many_result, reduced_batch
 from ayd_ss.options import set_options
 
 POINTS3 = ("center", "front", "rear")
@@ -70,7 +70,7 @@ def test_blocks_are_independent_and_cover_the_observable_states():
 
 def test_agreement_set_with_nmv():
     v, k, c, a = _draw(40, 2)
-    res = nmv_many(v, k, c, a, full=True)
+    res = nmv_many_result(v, k, c, a)
     ref = np.array([_ref(*x) for x in zip(v, k, c, a)])
     assert res.values.shape == (40, 3)
     assert np.max(np.abs(res.values / ref - 1)) < 1e-9
@@ -113,7 +113,7 @@ def test_fallback_is_counted_and_agrees():
     """Refuse the closed form everywhere: every configuration takes the robust path."""
     v, k, c, a = _draw(4, 4)
     with set_options(cond_limit=0.0):
-        res = nmv_many(v, k, c, a, full=True)
+        res = nmv_many_result(v, k, c, a)
     assert res.n_fallback == 4 and res.fallback.all()
     ref = np.array([_ref(*x) for x in zip(v, k, c, a)])
     assert np.max(np.abs(res.values / ref - 1)) < 1e-9
@@ -121,7 +121,7 @@ def test_fallback_is_counted_and_agrees():
 
 def test_no_fallback_on_the_agreement_set():
     v, k, c, a = _draw(300, 5)
-    assert nmv_many(v, k, c, a, full=True).n_fallback <= 3
+    assert nmv_many_result(v, k, c, a).n_fallback <= 3
 
 
 @pytest.mark.parametrize("kw, name", [
@@ -177,7 +177,7 @@ def test_reads_an_index_registry_when_installed(monkeypatch):
 
     monkeypatch.setattr(pkg, "indices", fake, raising=False)
     assert batched.index_names() == ("nmv", "twice_iso")
-    out = nmv_many(200.0, 1e7, 5e5, 10.0, index="twice_iso", full=True)
+    out = nmv_many_result(200.0, 1e7, 5e5, 10.0, index="twice_iso")
     vw, _ = ComfortModel(Vehicle.from_paper(1e7, 5e5, 10.0), weighting="iso8041").variances(
         200.0 / 3.6)
     assert np.max(np.abs(out.values / (2 * np.sqrt(vw)) - 1)) < 1e-9
@@ -198,7 +198,7 @@ def test_track_pole_near_a_vehicle_pole(delta, fallback):
     real = lam[(lam.imag == 0) & (np.abs(lam) > 0.3)].real
     p = real[np.argmin(np.abs(real + 0.75))]  # about -0.71 rad/s
     v_kmh = -p * (1 + delta) / track_spectrum("low").omega_r * 3.6
-    res = nmv_many(v_kmh, k, c, a, full=True)
+    res = nmv_many_result(v_kmh, k, c, a)
     assert res.n_fallback == fallback
     assert np.max(np.abs(res.values / _ref(v_kmh, k, c, a) - 1)) < 1e-9
 
@@ -206,11 +206,11 @@ def test_track_pole_near_a_vehicle_pole(delta, fallback):
 def test_a_law_the_assembly_residualises_goes_to_the_robust_path():
     """k/c above the assembly's FAST_RATE: the vehicle has no Maxwell state there, so the
     batch template does not apply; the value must still equal ``nmv``."""
-    from ayd_ss import nmv, nmv_many
+    from ayd_ss import nmv
     from ayd_ss.dampers.reduction import FAST_RATE
 
     k, c = 1e13, 1e13 / (10 * FAST_RATE)
-    got = nmv_many(300.0, k, c, 10.0, full=True)
+    got = nmv_many_result(300.0, k, c, 10.0)
     assert bool(np.all(got.fallback))
     ref = nmv(300.0, k=k, c=c, alpha_deg=10.0)
     np.testing.assert_allclose(np.ravel(got.values), [ref.center, ref.front, ref.rear],

@@ -20,6 +20,7 @@ from ayd_ss.comfort.batched import (
     as_layout,
     grid_variances,
     maxwell_batch,
+    nmv_many_result,
     reduced_batch,
 )
 from ayd_ss.comfort.model import ComfortModel, nmv_from_rms
@@ -101,7 +102,7 @@ def test_template_equals_assembly(name):
 def test_agreement_with_comfort_model(name):
     veh = VEHICLES[name]
     v, k, c, a = _draw(12, 2)
-    res = nmv_many(v, k, c, a, vehicle=veh, full=True)
+    res = nmv_many_result(v, k, c, a, vehicle=veh)
     assert res.n_fallback <= 1  # the batched closed form, not the robust path, is tested
     desc = _desc(veh, Maxwell(1.0, 1.0), 0.0)
     assert res.points == tuple(p.name for p in desc.points)

@@ -9,7 +9,7 @@ import pytest
 
 from ayd_ss import nmv, nmv_many
 from ayd_ss.comfort import closed_form
-from ayd_ss.comfort.batched import grid_variances
+from ayd_ss.comfort.batched import grid_variances, nmv_many_result
 from ayd_ss.options import DEFAULT_POLICY, Policy, get_options, set_options
 from ayd_ss.studies.sweep import sweep
 
@@ -51,9 +51,9 @@ def test_every_entry_reaches_the_acceptance_functions_with_the_policy_in_force(s
 def test_one_policy_changes_every_route():
     """cond_limit = 0 refuses the closed form everywhere: the robust route gives the same
     numbers (independent method: Gramian + expm)."""
-    fast = nmv_many([120.0, 250.0], k=[1e7, 4e7], c=[3e5, 8e5], full=True)
+    fast = nmv_many_result([120.0, 250.0], k=[1e7, 4e7], c=[3e5, 8e5])
     with set_options(cond_limit=0.0):
-        slow = nmv_many([120.0, 250.0], k=[1e7, 4e7], c=[3e5, 8e5], full=True)
+        slow = nmv_many_result([120.0, 250.0], k=[1e7, 4e7], c=[3e5, 8e5])
         one = nmv(120.0, k=1e7, c=3e5)
     assert fast.n_fallback == 0 and slow.fallback.all()
     np.testing.assert_allclose(slow.values, fast.values, rtol=1e-9)
@@ -80,3 +80,20 @@ def test_former_module_constants_warn():
 
     with pytest.warns(DeprecationWarning, match="get_options"):
         assert batched.COND_LIMIT == DEFAULT_POLICY.cond_limit
+
+
+def test_nmv_many_full_is_deprecated_and_gives_the_result():
+    with pytest.warns(DeprecationWarning, match="nmv_many_result"):
+        old = nmv_many([100.0, 200.0], k=2e7, full=True)
+    new = nmv_many_result([100.0, 200.0], k=2e7)
+    assert np.array_equal(old.values, new.values)
+    assert np.array_equal(nmv_many([100.0, 200.0], k=2e7), new.values)
+
+
+def test_results_are_keyed_by_point_names_and_accept_the_aliases():
+    res = nmv(200.0)
+    assert list(res.rms) == list(res.points) == ["C", "B1", "B2"]
+    assert list(res.rms_unweighted) == ["C", "B1", "B2"]
+    for alias, name in (("center", "C"), ("front", "B1"), ("rear", "B2")):
+        assert res.rms[alias] == res.rms[name] == res.points[name].rms
+        assert getattr(res, alias) == res.points[name].nmv
