@@ -61,6 +61,91 @@ settings.register_profile(
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 
+# The slow tier, measured (`pytest --durations`): whole files that are slow as a whole
+# (subprocess and signal tests, reports sharing an expensive fixture, notebooks, the built
+# site), and test functions of several seconds each (every parameter of them). Kept here,
+# in one list, rather than as decorators spread over the files; a test marked
+# ``@pytest.mark.slow`` in its own file is slow too.
+SLOW_FILES = frozenset({
+    "tests/test_browser.py",
+    "tests/test_notebooks.py",
+    "tests/studies/test_report.py",
+    "tests/studies/test_report_damper.py",
+    "tests/studies/test_report_index.py",
+    "tests/studies/test_sweep_resume.py",
+})
+SLOW_TESTS = {
+    "tests/test_docs.py": {"test_code_block_runs"},
+    "tests/cli/test_cli_bad_input.py": {"test_no_traceback_reaches_a_real_terminal",
+                                        "test_interrupted_sweep_leaves_no_corrupt_output"},
+    "tests/cli/test_cli_comfort_signal.py": {
+        "test_every_zone_with_times_headline_is_worst_and_spans_agree"},
+    "tests/cli/test_cli_sweep_scheduler.py": {
+        "test_killed_cluster_sweep_resumes_with_only_the_rest"},
+    "tests/cli/test_cli_vehicle.py": {"test_simulate"},
+    "tests/comfort/test_batched.py": {"test_user_page_examples_run"},
+    "tests/comfort/test_chain.py": {"test_bode_plot_works_on_the_chain_and_the_vehicle",
+                                    "test_track_transfer_matches_exact_delays_in_band"},
+    "tests/comfort/test_comfort.py": {"test_exact_agrees_with_frequency_integration"},
+    "tests/comfort/test_edge_cases.py": {
+        "test_very_low_speed_tends_to_the_uncorrelated_wheelset_limit",
+        "test_low_speed_exact_equals_frequency_integration"},
+    "tests/comfort/test_indices.py": {"test_fit_against_its_own_table_by_the_frequency_method",
+                                      "test_every_spectrum_exact_agrees_with_frequency",
+                                      "test_new_weightings_exact_agrees_with_frequency",
+                                      "test_a_psd_table_is_refused_by_the_exact_method"},
+    "tests/comfort/test_pipeline.py": {
+        "test_simulation_is_keyed_by_points_and_shifts_by_the_description"},
+    "tests/comfort/test_properties.py": {"test_exact_equals_frequency_integration"},
+    "tests/comfort/test_psd.py": {"test_psd_integrates_to_the_exact_variance"},
+    "tests/comfort/test_simulate.py": {
+        "test_track_scaling_and_reproducibility",
+        "test_sinusoidal_track_gives_the_analog_amplitude_up_to_a_quarter_of_fs",
+        "test_frequency_integration_reproduces_h2_rms"},
+    "tests/comfort/test_simulate_index.py": {
+        "test_index_nmv_is_the_default_result",
+        "test_time_domain_index_agrees_with_h2_within_four_sd"},
+    "tests/comfort/test_stiff_laws.py": {
+        "test_stiff_law_agrees_with_frequency_integration_without_warning"},
+    "tests/dampers/test_fit_edges.py": {
+        "test_sample_works_after_a_non_editable_install",
+        "test_undefined_standard_error_gives_strict_json_and_a_warning"},
+    "tests/excitation/test_catalogue.py": {"test_csv_kinds"},
+    "tests/excitation/test_delays.py": {"test_wheelset_chain_matches_exact_delays"},
+    "tests/excitation/test_measured.py": {"test_profile_csv"},
+    "tests/io/test_fuzz_csv.py": {"test_damper_reader_on_structured_csv",
+                                  "test_acceleration_reader_on_structured_csv",
+                                  "test_acceleration_reader_on_a_corrupted_valid_record"},
+    "tests/model/test_extreme_dampers.py": {
+        "test_cli_nmv_of_a_vanishing_damper_is_no_damper",
+        "test_cli_eig_of_a_rigid_maxwell_damper_is_the_dashpot",
+        "test_cli_eig_refuses_a_carbody_mode_that_is_not_oscillatory"},
+    "tests/studies/test_design_optimum.py": {
+        "test_manchester_design_is_not_beaten_by_its_neighbours",
+        "test_k_and_c_jointly_is_a_kkt_point"},
+    "tests/studies/test_sweep.py": {"test_frequency_sweep_in_speed_blocks_equals_exact",
+                                    "test_psd_integrates_to_the_variance",
+                                    "test_netcdf_round_trip_and_reuse"},
+    "tests/studies/test_sweep_dask.py": {
+        "test_interrupted_dask_sweep_resumes_with_only_the_rest"},
+    "tests/studies/test_sweep_indices.py": {"test_checkpoint_hash_includes_the_indices"},
+    "tests/studies/test_sweep_store.py": {"test_streamed_file_equals_the_in_memory_sweep",
+                                          "test_compression_shrinks_the_file_and_changes_no_value"},
+}
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark the slow tier (see :data:`SLOW_FILES` and :data:`SLOW_TESTS`)."""
+    for item in items:
+        try:
+            path = item.path.relative_to(config.rootpath).as_posix()
+        except ValueError:  # a test outside the repository
+            continue
+        name = getattr(item, "originalname", None) or item.name
+        if path in SLOW_FILES or name in SLOW_TESTS.get(path, ()):
+            item.add_marker(pytest.mark.slow)
+
+
 @pytest.fixture(scope="session", autouse=True)
 def _single_thread_blas():
     """One BLAS/OpenMP thread for the whole session (see the module docstring)."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib
 import sys
 
-from ._common import CliError, OneLineParser
+from ._common import CliError, OneLineParser, cli_message
 
 __all__ = ["main"]
 
@@ -53,7 +53,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.func(args) or 0)
     except (CliError, ValueError) as exc:
-        sys.stderr.write(f"ayd-ss {args.command}: error: {exc}\n")
+        sys.stderr.write(f"ayd-ss {args.command}: error: {cli_message(str(exc))}\n")
         return 2
     except BrokenPipeError:  # the reader went away (`ayd-ss ... | head`): not a user error
         import os

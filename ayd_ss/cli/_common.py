@@ -7,7 +7,8 @@ import math
 import re
 import sys
 
-__all__ = ["CliError", "OneLineParser", "finite_float", "add_vehicle_options", "vehicle_from_args",
+__all__ = ["CliError", "OneLineParser", "finite_float", "cli_message", "add_vehicle_options",
+           "vehicle_from_args",
            "damper_from_args", "damper_label", "add_vehicle_file_option", "vehicle_file_from_args",
            "track_arg", "add_speed_option", "add_track_option", "add_index_option"]
 
@@ -295,6 +296,32 @@ def vehicle_from_args(args: argparse.Namespace):
         return replace(base, damper=damper, alpha_deg=alpha)
     except ValueError as exc:
         raise CliError(_cli_names(str(exc))) from None
+
+
+_PADE_STATES = re.compile(r"^max_states=(\d+) is not allowed for these delays: (\d+) states are "
+                          r"needed")
+_PADE_TAU = re.compile(r"^tau=(\S+) s is not allowed: more than (\d+) states would be needed")
+
+
+def cli_message(message: str) -> str:
+    """A library error said in the CLI's terms, on one line.
+
+    The Padé realisation's limits name library knobs (``max_states``, ``f_max_hz``,
+    ``phase_tol``) that no command has; the CLI's remedy is another ``--method`` or a
+    higher ``--speed``.
+    """
+    msg = message.strip().splitlines()[0] if message.strip() else message
+    m = _PADE_STATES.match(msg)
+    if m:
+        return (f"--method pade is not allowed for these wheelset delays: the Padé "
+                f"realisation needs {m.group(2)} states, more than its {m.group(1)}; expected "
+                "--method exact or frequency, or a higher --speed")
+    m = _PADE_TAU.match(msg)
+    if m:
+        return (f"--method pade is not allowed for a wheelset delay of {m.group(1)} s: the "
+                f"Padé realisation needs more than {m.group(2)} states; expected --method "
+                "exact or frequency, or a higher --speed")
+    return msg
 
 
 def _cli_names(message: str) -> str:

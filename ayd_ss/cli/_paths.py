@@ -6,7 +6,8 @@
   is written beside the target, outside it;
 - a file where a directory is expected is refused;
 - the parent of a file must be an existing directory (or creatable under an existing one);
-- an existing file that ``ayd_ss`` did not write is not overwritten without ``--force``.
+- an existing file that ``ayd_ss`` did not write is not overwritten without ``--force``;
+- an input file must exist and be a file: a directory is named as a directory.
 
 Each refusal is a :class:`~ayd_ss.cli._common.CliError`: one stderr line, exit code 2.
 """
@@ -21,8 +22,8 @@ from pathlib import Path
 
 from ._common import CliError
 
-__all__ = ["add_force_option", "check_out_file", "check_out_dir", "is_ayd_ss_netcdf",
-           "is_ayd_ss_json"]
+__all__ = ["add_force_option", "check_out_file", "check_out_dir", "check_in_file",
+           "is_ayd_ss_netcdf", "is_ayd_ss_json"]
 
 
 def add_force_option(p: argparse.ArgumentParser) -> None:
@@ -84,6 +85,24 @@ def check_out_file(option: str, value, *, force: bool = False,
         if not force and not (ours is not None and ours(path)):
             raise CliError(f"{option}={text} is not allowed: the file exists and was not "
                            "written by ayd-ss; expected a new path (or --force to overwrite)")
+    return path
+
+
+def check_in_file(option: str, value, what: str = "a CSV file") -> Path:
+    """Check an input *file* path before reading it; return it as a Path.
+
+    A directory, a missing path and a path that is neither are each said as what they are
+    (a reader's own "cannot be read" or "no such file" would misname a directory).
+    """
+    text = _nonempty(option, value)
+    path = Path(text)
+    if path.is_dir():
+        raise CliError(f"{option}={text} is not allowed: it is a directory; expected {what}")
+    if not path.exists():
+        raise CliError(f"{option}={text} is not allowed: no such file; expected {what}")
+    if not path.is_file():
+        raise CliError(f"{option}={text} is not allowed: it is not a regular file; expected "
+                       f"{what}")
     return path
 
 

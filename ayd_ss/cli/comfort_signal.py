@@ -7,6 +7,7 @@ import json
 import sys
 import warnings
 
+from . import _paths
 from ._common import CliError, add_index_option, add_weighting_option, finite_float
 
 HELP = ("EN 12299 standard-method NMV_z of every 5-minute zone, comfort class and continuous "
@@ -43,6 +44,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.fs is not None and args.fs <= 0:
         raise CliError(f"--fs={args.fs:g} is not allowed: expected a sample rate > 0 Hz")
+    _paths.check_in_file("FILE.csv", args.file, "an acceleration CSV file")
     with warnings.catch_warnings(record=True):
         warnings.simplefilter("always")  # the doubts are printed below, once
         rec = read_acceleration_csv(args.file, fs=args.fs, column=args.column, unit=args.unit,

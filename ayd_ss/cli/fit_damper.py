@@ -22,7 +22,8 @@ def register(sub) -> None:
                        "output file) when the fit cannot be right, unless --force.")
     p.add_argument("data", metavar="DATA.csv", nargs="?", default=None,
                    help="rig data: frequency_hz and storage_stiffness_N_per_m, "
-                        "loss_stiffness_N_per_m (or stiffness_magnitude_N_per_m, loss_angle_deg)")
+                        "loss_stiffness_N_per_m (or stiffness_magnitude_N_per_m, "
+                        "loss_angle_deg); comma, semicolon or tab delimited")
     p.add_argument("--sample", choices=list(SAMPLES), default=None,
                    help="use the synthetic rig data shipped with the package instead of DATA")
     p.add_argument("--model", default="maxwell", choices=[*FIT_MODELS, *ALIASES],
@@ -71,6 +72,8 @@ def run(args: argparse.Namespace) -> int:
     if args.out is not None:
         _paths.check_out_file("--out", args.out, force=args.force, ours=_paths.is_ayd_ss_json)
     path = sample_data_path(args.sample) if args.sample else args.data
+    if args.sample is None:
+        _paths.check_in_file("DATA.csv", path, "a rig-data CSV file")
     data = read_damper_csv(path)
     try:
         fit = fit_damper(data, args.model, branches=args.branches, fixed=_fixed(args.fix),
@@ -87,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
     for note in fit.warnings:
         print(f"warning: {note}", file=sys.stderr)
     if fit.warnings and not args.force:
-        print(f"fit-damper: error: the {fit.kind} fit to {path} cannot be trusted "
+        print(f"ayd-ss fit-damper: error: the {fit.kind} fit to {path} cannot be trusted "
               f"({len(fit.warnings)} warning(s) above); nothing printed or saved (--force to "
               "accept it)", file=sys.stderr)
         return SUSPECT_EXIT

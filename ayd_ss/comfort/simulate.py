@@ -259,8 +259,9 @@ def simulate_comfort(
         Anti-yaw dampers, as :meth:`ayd_ss.Vehicle.from_paper` (when ``vehicle`` is None).
     vehicle : Vehicle, VehicleDescription or Plant, optional
         Any vehicle (any wheelsets and points); replaces ``k, c, alpha_deg, anti_yaw``.
-    track : {"low", "high"}, float or TrackSpectrum
-        Track spectrum (see :func:`ayd_ss.excitation.track.track_spectrum`).
+    track : {"low", "high"}, float, TrackSpectrum or object with ``spatial_psd``
+        Track spectrum (see :func:`ayd_ss.excitation.track.track_spectrum`), e.g. an
+        FRA class or a tabulated PSD (:func:`ayd_ss.parse_track`).
     fs : float
         Sample rate of the record (Hz), >= 100; the record is accurate up to about
         ``0.3 fs`` (the profile holds no wavelengths shorter than ``2 V / fs``). Rates
@@ -315,7 +316,8 @@ def simulate_comfort(
             raise ValueError(f"weighting={weighting!r} is not allowed with index={index!r}: "
                              f"the index fixes the weighting ({ix.weighting!r})")
         weighting = ix.weighting
-    spec = track_spectrum(track)
+    # FRA and tabulated spectra: track_profile draws from any spatial_psd
+    spec = track if hasattr(track, "spatial_psd") else track_spectrum(track)
     if vehicle is None:
         vehicle = Vehicle.from_paper(k, c, alpha_deg, anti_yaw=anti_yaw)
     plant = as_plant(vehicle)

@@ -165,8 +165,9 @@ def read_damper_csv(path: str | os.PathLike) -> DamperData:
 
     The header names ``frequency_hz`` and either ``storage_stiffness_N_per_m`` and
     ``loss_stiffness_N_per_m``, or ``stiffness_magnitude_N_per_m`` and
-    ``loss_angle_deg``; other columns are ignored. Lines starting with ``#`` and blank
-    lines are skipped. Rows are numbered as lines of the file, from 1 (as a spreadsheet
+    ``loss_angle_deg``; other columns are ignored. The delimiter (comma, semicolon or
+    tab) is the header row's; with a semicolon or tab a decimal comma is read as well.
+    Lines starting with ``#`` and blank lines are skipped. Rows are numbered as lines of the file, from 1 (as a spreadsheet
     shows them).
 
     Parameters
@@ -199,10 +200,16 @@ def read_damper_csv(path: str | os.PathLike) -> DamperData:
         raise ValueError(f"damper data file {name!r} does not exist") from None
     except OSError as exc:  # a directory, no permission...
         raise ValueError(f"damper data file {name!r} cannot be read: {exc.strerror}") from None
-    reader = csv.reader(fh)
     try:
         with fh:
-            rows = [(i, r) for i, r in enumerate(reader, 1)
+            # the delimiter of the header row, as for acceleration records: comma,
+            # semicolon or tab (then a decimal comma is read as well)
+            lines = list(fh)
+            head = next((x for x in lines if x.strip() and not x.lstrip().startswith("#")), "")
+            delim = next((d for d in ("\t", ";") if d in head), ",")
+            reader = csv.reader(lines, delimiter=delim)
+            rows = [(i, r if delim == "," else [c.replace(",", ".") for c in r])
+                    for i, r in enumerate(reader, 1)
                     if r and any(c.strip() for c in r) and not r[0].lstrip().startswith("#")]
     except UnicodeDecodeError:
         raise ValueError(f"{name}: not UTF-8 text: expected a CSV file") from None
