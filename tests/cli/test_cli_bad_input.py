@@ -15,6 +15,8 @@ import pytest
 
 from ayd_ss.cli import main
 
+from .conftest import fails
+
 MAXWELL_CSV = str(files("ayd_ss") / "data" / "synthetic_maxwell.csv")
 
 
@@ -190,3 +192,97 @@ def test_interrupted_sweep_leaves_no_corrupt_output(tmp_path):
     assert not out.exists()
     leftovers = {p.name for p in tmp_path.iterdir()}
     assert leftovers <= {"big.nc.parts"}, leftovers
+
+
+# -- absurd values, negative numbers, misleading messages ------------------------------------
+@pytest.mark.parametrize(("argv", "pattern"), [
+    (["--k", "-1e7"], "--k=-1e+07 is not allowed"),        # argparse took -1e7 for an option
+    (["--c", "-2.5E3"], "--c=-2500 is not allowed"),
+    (["--alpha", "-1e1"], "--alpha=-10 is not allowed"),
+    (["--k", "-inf"], "--k"),
+    (["--k", "1e300"], "--k=1e+300 is not allowed: expected a stiffness in (0, 1e+20] N/m"),
+    (["--c", "1e300"], "--c=1e+300 is not allowed: expected a damping in (0, 1e+12] N s/m"),
+    (["--track", "1e300"], "track='1e300' is not allowed: expected a value of A in"),
+    (["--track", "1e-300"], "track='1e-300' is not allowed"),
+])
+def test_absurd_and_negative_numbers_are_range_errors(capsys, argv, pattern):
+    line = fails(capsys, ["nmv", "--speed", "200", *argv], pattern)
+    assert "expected one argument" not in line and "asymptotically stable" not in line
+
+
+def test_negative_speed_in_exponent_notation_is_a_speed_error(capsys):
+    fails(capsys, ["nmv", "--speed", "-3e2"], "--speed")
+    fails(capsys, ["eig", "--k", "-1e7"], "--k=-1e+07")
+
+
+def test_a_vehicle_file_with_an_absurd_inertia_is_refused(capsys, tmp_path):
+    text = (files("ayd_ss") / "data" / "vehicles" / "reference.toml").read_text()
+    assert "Jc = 1963840.0" in text
+    f = tmp_path / "car.toml"
+    f.write_text(text.replace("Jc = 1963840.0", "Jc = 1e-9"))
+    fails(capsys, ["nmv", "--speed", "300", "--vehicle", str(f)], "Jc=1e-09 kg m^2 is not allowed")
+
+
+@pytest.mark.parametrize("command", ["comfort-from-signal", "fit-damper"])
+def test_a_directory_is_called_a_directory(capsys, tmp_path, command):
+    line = fails(capsys, [command, str(tmp_path)], str(tmp_path))
+    assert "is a directory" in line and "no such file" not in line.lower()
+
+
+def test_fit_damper_reads_a_semicolon_csv_as_comfort_from_signal_does(capsys, tmp_path):
+    comma = (files("ayd_ss") / "data" / "synthetic_maxwell.csv").read_text()
+    semi = tmp_path / "rig.csv"
+    # a spreadsheet's export: semicolons and decimal commas
+    semi.write_text("\n".join(line if line.startswith("#") else
+                              line.replace(",", ";").replace(".", ",")
+                              for line in comma.splitlines()) + "\n")
+    assert main(["fit-damper", "--json", MAXWELL_CSV]) == 0
+    ref = json.loads(capsys.readouterr().out)
+    assert main(["fit-damper", "--json", str(semi)]) == 0
+    got = json.loads(capsys.readouterr().out)
+    assert got["params"] == pytest.approx(ref["params"], rel=1e-12)
+
+
+def test_fit_damper_suspect_exit_names_the_program(capsys):
+    # a Maxwell fit to Zener data cannot be right: exit 3 with warnings, then one error line
+    zener = str(files("ayd_ss") / "data" / "synthetic_zener.csv")
+    assert main(["fit-damper", "--model", "maxwell", zener]) == 3
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1].startswith("ayd-ss fit-damper: error:"), err
+
+
+def test_pade_limits_are_said_in_cli_terms(capsys):
+    line = fails(capsys, ["nmv", "--speed", "1", "--method", "pade"], "--method pade")
+    for knob in ("max_states", "f_max_hz", "phase_tol", "method='exact'"):
+        assert knob not in line
+    assert "--method exact" in line
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("track", ["fra1", "table"])
+def test_simulate_takes_the_tracks_its_help_advertises(capsys, tmp_path, track):
+    import numpy as np
+
+    from ayd_ss import fra_spectrum, nmv
+
+    spec = fra_spectrum(1)
+    if track == "table":  # FRA 1 tabulated, fine enough for its rational fit
+        omega = np.geomspace(1e-3, 20.0, 200)
+        path = tmp_path / "psd.csv"
+        path.write_text("omega_rad_per_m,psd_m2_per_rad_per_m\n" + "\n".join(
+            f"{w:.17g},{s:.17g}" for w, s in zip(omega, spec.spatial_psd(omega))) + "\n")
+        track = str(path)
+    assert "FRA class or a CSV file" in " ".join(
+        build_help(["simulate", "--help"], capsys).split())
+    assert main(["simulate", "--speed", "200", "--track", track, "--json"]) == 0
+    out, err = capsys.readouterr()
+    sim = json.loads(out)
+    ref = nmv(200.0, track=spec)
+    # a 300 s realisation: its RMS within 5 % of the closed form (independent route)
+    assert sim["center"]["rms"] == pytest.approx(ref.rms["center"], rel=0.05)
+
+
+def build_help(argv, capsys):
+    with pytest.raises(SystemExit):
+        main(argv)
+    return capsys.readouterr().out
