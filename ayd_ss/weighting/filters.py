@@ -70,8 +70,9 @@ class WaConstants:
     f2 : float
         Low-pass corner (Hz), 100; above ``f1``.
     Q1 : float
-        Quality factor of both corners, 0.71 (EN 12299; ISO 8041 specifies exactly
-        ``1/sqrt(2)`` = 0.7071, of which 0.71 is the rounding).
+        Quality factor of both corners: 0.71 in EN 12299 (:data:`EN12299_WA`); ISO 8041-1
+        specifies exactly ``1/sqrt(2)`` = 0.7071 (a Butterworth pair, :data:`ISO_WA`), of
+        which 0.71 is the rounding (0.44 % apart in ``|Wa|`` at 0.16-1 Hz and 40-250 Hz).
     """
 
     f1: float = 0.4
@@ -106,6 +107,9 @@ class WbConstants:
         upward step normalised to 1 at high frequency, ``Wb(0) = K (f5/f6)^2``).
     name : str
         Label.
+    band : WaConstants
+        The band limitation ``Wa`` used with this set: EN 12299's (``Q1 = 0.71``) by default,
+        ISO 8041's exact ``Q1 = 1/sqrt(2)`` for the ISO-named sets.
     """
 
     f3: float = 16.0
@@ -118,11 +122,14 @@ class WbConstants:
     K: float = 0.4
     k_reference: str = "dc"
     name: str = "EN 12299"
+    band: WaConstants = WaConstants()
 
     def __post_init__(self) -> None:
         for name in ("f3", "f4", "Q4", "f5", "Q5", "f6", "Q6", "K"):
             object.__setattr__(self, name, positive(name, getattr(self, name)))
         one_of("k_reference", self.k_reference, ("dc", "step_hf"))
+        if not isinstance(self.band, WaConstants):
+            raise ValueError(f"band={self.band!r} is not allowed: expected a WaConstants")
 
     @property
     def dc_gain(self) -> float:
@@ -133,21 +140,26 @@ class WbConstants:
 EN12299_WA = WaConstants()
 """EN 12299 band limitation (f1 = 0.4 Hz, f2 = 100 Hz, Q1 = 0.71)."""
 
+ISO_WA = WaConstants(Q1=1 / math.sqrt(2))
+"""ISO 8041-1 / ISO 2631 band limitation (f1 = 0.4 Hz, f2 = 100 Hz, Q1 = 1/sqrt(2) exactly)."""
+
 EN12299_WB = WbConstants()
 """EN 12299 ``Wb`` (docs/model.md#model-filters), the default everywhere; ``Wb(0) = K = 0.4``."""
 
-ISO8041_WB = WbConstants(Q4=0.55, Q5=0.9, Q6=0.95, K=1.024, k_reference="step_hf", name="ISO 8041")
+ISO8041_WB = WbConstants(Q4=0.55, Q5=0.9, Q6=0.95, K=1.024, k_reference="step_hf",
+                         name="ISO 8041", band=ISO_WA)
 """ISO 8041 / ISO 2631-4 ``Wb``: Q4 = 0.55, Q5 = 0.9, Q6 = 0.95, K = 1.024 with the upward step
-normalised at high frequency, so ``Wb(0) = 1.024 (2.5/4)^2 = 0.4`` as in EN 12299. A named
-alternative only."""
+normalised at high frequency, so ``Wb(0) = 1.024 (2.5/4)^2 = 0.4`` as in EN 12299, and ISO's
+band limitation (``Q1 = 1/sqrt(2)``, :data:`ISO_WA`). A named alternative only."""
 
 ISO2631_WK = WbConstants(
     f3=12.5, f4=12.5, Q4=0.63, f5=2.37, Q5=0.91, f6=3.35, Q6=0.91, K=1.0,
-    k_reference="step_hf", name="ISO 2631-1 Wk",
+    k_reference="step_hf", name="ISO 2631-1 Wk", band=ISO_WA,
 )
 """ISO 2631-1:1997 ``Wk`` (vertical, seated, Annex A, Table A.2): the ``Wb`` structure with
 f3 = f4 = 12.5 Hz, Q4 = 0.63, f5 = 2.37 Hz, Q5 = 0.91, f6 = 3.35 Hz, Q6 = 0.91, the upward step
-normalised to 1 at high frequency (``K = 1``), band limitation 0.4-100 Hz, Q1 = 0.71.
+normalised to 1 at high frequency (``K = 1``), band limitation 0.4-100 Hz with ISO's exact
+Q1 = 1/sqrt(2) (:data:`ISO_WA`).
 ``|Wk(1 Hz)| = 0.482`` (ISO 2631-1 Table 3 gives 482 per mille at 1 Hz)."""
 
 
@@ -338,9 +350,16 @@ def _wb_sections(k: WbConstants) -> list[Matrices]:
     return [transition, step]
 
 
-def wa_matrices() -> Matrices:
-    """Numpy ``(A, B, C, D)`` of ``Wa`` (4 states), from which :func:`wa` is built."""
-    return _series(_wa_sections(EN12299_WA))
+def wa_matrices(weighting: str = "en12299") -> Matrices:
+    """Numpy ``(A, B, C, D)`` of ``Wa`` (4 states), from which :func:`wa` is built.
+
+    Parameters
+    ----------
+    weighting : {"en12299", "iso8041", "iso2631"}
+        The ``Wb`` parameter set whose band limitation is wanted (EN's ``Q1 = 0.71`` or ISO's
+        ``1/sqrt(2)``).
+    """
+    return _series(_wa_sections(_wb_only(weighting).band))
 
 
 def wb_matrices(weighting: str = "en12299") -> Matrices:
@@ -381,7 +400,7 @@ def wab_matrices(weighting: str = "en12299") -> Matrices:
     k = _constants(weighting)
     if isinstance(k, RationalWeighting):
         return k.matrices()
-    return _series(_wa_sections(EN12299_WA) + _wb_sections(k), k.dc_gain)
+    return _series(_wa_sections(k.band) + _wb_sections(k), k.dc_gain)
 
 
 def _named(mats: Matrices, input: str, output: str, prefix: str) -> ct.StateSpace:
@@ -393,7 +412,8 @@ def _named(mats: Matrices, input: str, output: str, prefix: str) -> ct.StateSpac
     )
 
 
-def wa(*, input: str = "a", output: str = "a_wa", prefix: str = "wa") -> ct.StateSpace:
+def wa(*, input: str = "a", output: str = "a_wa", prefix: str = "wa",
+       weighting: str = "en12299") -> ct.StateSpace:
     """Band-limiting weighting ``Wa`` as a named StateSpace (4 states).
 
     Parameters
@@ -402,12 +422,14 @@ def wa(*, input: str = "a", output: str = "a_wa", prefix: str = "wa") -> ct.Stat
         Signal names.
     prefix : str
         System name and state-name prefix (``f"{prefix}_x{i}"``).
+    weighting : {"en12299", "iso8041", "iso2631"}
+        Whose band limitation (:func:`wa_matrices`).
 
     Returns
     -------
     control.StateSpace
     """
-    return _named(wa_matrices(), input, output, prefix)
+    return _named(wa_matrices(weighting), input, output, prefix)
 
 
 def wb(
@@ -491,7 +513,7 @@ def weighting_response(
     if isinstance(kb, RationalWeighting):
         return kb.response(f)
     s = 2j * math.pi * f
-    ka = EN12299_WA
+    ka = kb.band
     w1, w2 = 2 * math.pi * ka.f1, 2 * math.pi * ka.f2
     Ha = s**2 * w2**2 / ((s**2 + w1 / ka.Q1 * s + w1**2) * (s**2 + w2 / ka.Q1 * s + w2**2))
     w3, w4, w5, w6 = (2 * math.pi * x for x in (kb.f3, kb.f4, kb.f5, kb.f6))

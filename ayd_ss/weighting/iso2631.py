@@ -1,12 +1,13 @@
 """ISO 2631-1:1997 whole-body vibration: the ``Wk`` weighting, ``a_wz`` and comfort reactions.
 
 ``Wk`` (vertical, seated, Annex A) has the structure of EN 12299's ``Wab``: the 0.4-100 Hz
-band limitation (Q1 = 0.71) times the acceleration-velocity transition
+band limitation (ISO's exact Q1 = 1/sqrt(2); EN 12299 rounds it to 0.71) times the
+acceleration-velocity transition
 ``(s + w3) / (s^2 + w4/Q4 s + w4^2)`` (f3 = f4 = 12.5 Hz, Q4 = 0.63) and the upward step
 ``(s^2 + w5/Q5 s + w5^2) / (s^2 + w6/Q6 s + w6^2)`` (f5 = 2.37 Hz, Q5 = 0.91, f6 = 3.35 Hz,
 Q6 = 0.91) normalised to 1 at high frequency, ``K = 1``. Registered as
-``WEIGHTINGS["iso2631"]`` (:data:`ayd_ss.weighting.filters.ISO2631_WK`); ``|Wk(1 Hz)| = 0.483``
-against 0.482 in ISO 2631-1 Table 3 (the table rounds to 3 digits at nominal band centres).
+``WEIGHTINGS["iso2631"]`` (:data:`ayd_ss.weighting.filters.ISO2631_WK`); ``|Wk(1 Hz)| =
+0.4825``, 0.482 in ISO 2631-1 Table 3.
 
 ``a_wz`` is the ``Wk``-weighted RMS vertical acceleration (m/s^2), the overall value used for
 comfort (ISO 2631-1, 6.4 and Annex C, with the axis factor ``k = 1`` for the vertical axis
@@ -44,7 +45,7 @@ def wk_response(f_hz):
     Examples
     --------
     >>> round(abs(complex(wk_response(1.0))), 3)
-    0.483
+    0.482
     """
     return weighting_response(f_hz, "wab", ISO2631_WK)
 

@@ -1,7 +1,8 @@
 """Horizontal (lateral and longitudinal) weighting ``Wd`` of EN 12299 / ISO 2631-1.
 
 ``Wd = Ha Hd``: the band limitation ``Ha`` of :mod:`ayd_ss.weighting.filters` (0.4 and
-100 Hz, ``Q1 = 0.71``) times the acceleration-velocity transition
+100 Hz; ``Q1 = 0.71`` in EN 12299, the default, exactly ``1/sqrt(2)`` in ISO 8041-1 / ISO
+2631-1, ``standard="iso2631"``) times the acceleration-velocity transition
 
     Hd(s) = (w4^2 / w3) (s + w3) / (s^2 + (w4 / Q4) s + w4^2),
     f3 = f4 = 2 Hz,  Q4 = 0.63,  no upward step (f5, f6 infinite),  gain K = 1,
@@ -18,9 +19,14 @@ import math
 import control as ct
 import numpy as np
 
-from .filters import EN12299_WA, _biquad, _series, _wa_sections
+from .._validation import one_of
+from .filters import EN12299_WA, ISO_WA, WaConstants, _biquad, _series, _wa_sections
 
-__all__ = ["WD_F3", "WD_F4", "WD_Q4", "wd_matrices", "wd", "wd_response"]
+__all__ = ["WD_F3", "WD_F4", "WD_Q4", "WD_STANDARDS", "wd_matrices", "wd", "wd_response"]
+
+WD_STANDARDS: dict[str, WaConstants] = {"en12299": EN12299_WA, "iso2631": ISO_WA,
+                                        "iso8041": ISO_WA}
+"""The band limitation of ``Wd`` by standard (EN 12299's rounded ``Q1`` or ISO's exact one)."""
 
 WD_F3 = 2.0
 """Transition zero of ``Wd``, Hz."""
@@ -30,8 +36,17 @@ WD_Q4 = 0.63
 """Quality factor of the transition pole pair."""
 
 
-def wd_matrices():
+def _band(standard: str) -> WaConstants:
+    return WD_STANDARDS[one_of("standard", standard, WD_STANDARDS)]
+
+
+def wd_matrices(standard: str = "en12299"):
     """Numpy ``(A, B, C, D)`` of ``Wd`` (6 states, strictly proper).
+
+    Parameters
+    ----------
+    standard : {"en12299", "iso2631", "iso8041"}
+        Whose band limitation (:data:`WD_STANDARDS`).
 
     Examples
     --------
@@ -41,11 +56,12 @@ def wd_matrices():
     """
     w3, w4 = 2 * math.pi * WD_F3, 2 * math.pi * WD_F4
     transition = _biquad(0.0, w4**2 / w3, w4**2, w4, WD_Q4)
-    return _series(_wa_sections(EN12299_WA) + [transition], 1.0)
+    return _series(_wa_sections(_band(standard)) + [transition], 1.0)
 
 
-def wd(*, input: str = "a", output: str = "a_wd", prefix: str = "wd") -> ct.StateSpace:
-    """``Wd`` as a named StateSpace (6 states).
+def wd(*, input: str = "a", output: str = "a_wd", prefix: str = "wd",
+       standard: str = "en12299") -> ct.StateSpace:
+    """``Wd`` as a named StateSpace (6 states); ``standard`` as in :func:`wd_matrices`.
 
     Examples
     --------
@@ -53,13 +69,14 @@ def wd(*, input: str = "a", output: str = "a_wd", prefix: str = "wd") -> ct.Stat
     >>> G.nstates, G.input_labels, G.output_labels
     (6, ['a'], ['a_wd'])
     """
-    A, B, C, D = wd_matrices()
+    A, B, C, D = wd_matrices(standard)
     return ct.ss(A, B, C, D, inputs=[input], outputs=[output],
                  states=[f"{prefix}_x{i}" for i in range(A.shape[0])], name=prefix)
 
 
-def wd_response(f_hz) -> np.ndarray:
-    """Closed-form complex ``Wd(j 2 pi f)`` (product of the factors, no state space).
+def wd_response(f_hz, standard: str = "en12299") -> np.ndarray:
+    """Closed-form complex ``Wd(j 2 pi f)`` (product of the factors, no state space);
+    ``standard`` as in :func:`wd_matrices`.
 
     Examples
     --------
@@ -67,8 +84,9 @@ def wd_response(f_hz) -> np.ndarray:
     0.512
     """
     s = 2j * math.pi * np.asarray(f_hz, dtype=float)
-    w1, w2 = 2 * math.pi * EN12299_WA.f1, 2 * math.pi * EN12299_WA.f2
-    q1 = EN12299_WA.Q1
+    band = _band(standard)
+    w1, w2 = 2 * math.pi * band.f1, 2 * math.pi * band.f2
+    q1 = band.Q1
     w3, w4 = 2 * math.pi * WD_F3, 2 * math.pi * WD_F4
     ha = (s**2 / (s**2 + w1 / q1 * s + w1**2)) * (w2**2 / (s**2 + w2 / q1 * s + w2**2))
     hd = (w4**2 / w3) * (s + w3) / (s**2 + w4 / WD_Q4 * s + w4**2)

@@ -73,8 +73,14 @@ def test_magnitudes_and_phases_on_table_en():
     np.testing.assert_allclose(weighting_response(F_TABLE, "wb"), ref_b, rtol=1e-12)
 
 
+def _iso_wa_polys():
+    """ISO 8041-1 band limitation: two Butterworth pairs, Q1 = 1/sqrt(2) exactly."""
+    w1, w2, q1 = TWO_PI * 0.4, TWO_PI * 100.0, 1 / math.sqrt(2)
+    return np.array([w2**2, 0.0, 0.0]), np.polymul([1, w1 / q1, w1**2], [1, w2 / q1, w2**2])
+
+
 def test_iso_alternative_against_iso_form():
-    (na, da), _ = _en_polys()
+    na, da = _iso_wa_polys()
     nb, db = _iso_wb_polys()
     ref_b = _poly_response(nb, db, F_TABLE)
     np.testing.assert_allclose(_ss_response(wb_matrices("iso8041"), F_TABLE), ref_b, rtol=1e-10)
@@ -167,7 +173,8 @@ def test_statespace_names_and_wab_is_wa_times_wb():
     for X, Y in zip((W.A, W.B, W.C, W.D), wab_matrices()):
         np.testing.assert_array_equal(X, Y)
     f = np.array([0.3, 3.0, 30.0])
-    prod = np.array([wa()(1j * TWO_PI * x) * wb("iso8041")(1j * TWO_PI * x) for x in f])
+    prod = np.array([wa(weighting="iso8041")(1j * TWO_PI * x) * wb("iso8041")(1j * TWO_PI * x)
+                     for x in f])
     np.testing.assert_allclose(prod, _ss_response(wab_matrices("iso8041"), f), rtol=1e-12)
     assert wa().nstates == 4 and wb().nstates == 4
 
@@ -243,3 +250,65 @@ def test_bad_inputs():
         WbConstants(Q4=-1.0)
     with pytest.raises(ValueError, match=r"^k_reference='hf' is not allowed"):
         WbConstants(k_reference="hf")
+
+
+# -- ISO-named weightings use ISO 8041-1's exact band limitation -----------------------------
+
+def _iso8041_design_goal(f, f3, f4, Q4, f5, Q5, f6, Q6, K):
+    """|W| from the ISO 8041-1 defining formulas (band limitation with Q1 = 1/sqrt(2), a-v
+    transition and upward step in the ISO form, upward step normalised at high frequency),
+    written out here, independent of ayd_ss.weighting."""
+    s = 1j * TWO_PI * np.asarray(f, dtype=float)
+    w1, w2 = TWO_PI * 0.4, TWO_PI * 100.0
+    q1 = 1 / math.sqrt(2)
+    hh = 1 / (1 + math.sqrt(2) * w1 / s + (w1 / s) ** 2)  # high-pass, Butterworth
+    hl = 1 / (1 + math.sqrt(2) * s / w2 + (s / w2) ** 2)  # low-pass, Butterworth
+    assert math.isclose(math.sqrt(2), 1 / q1)
+    ht = (1 + s / (TWO_PI * f3)) / (1 + s / (Q4 * TWO_PI * f4) + (s / (TWO_PI * f4)) ** 2) \
+        if math.isfinite(f3) else 1.0
+    hs = ((1 + s / (Q5 * TWO_PI * f5) + (s / (TWO_PI * f5)) ** 2)
+          / (1 + s / (Q6 * TWO_PI * f6) + (s / (TWO_PI * f6)) ** 2) * (f5 / f6) ** 2) \
+        if math.isfinite(f5) else 1.0
+    return np.abs(hh * hl * ht * hs * K)
+
+
+# exact one-third-octave centre frequencies 10^(n/10) Hz, 0.1-400 Hz (ISO 8041-1 Annex B)
+F_THIRD_OCTAVE = 10 ** (np.arange(-10, 27) / 10)
+ISO_SETS = {"iso8041": (16.0, 16.0, 0.55, 2.5, 0.9, 4.0, 0.95, 1.024),
+            "iso2631": (12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91, 1.0)}
+
+
+@pytest.mark.parametrize("name", list(ISO_SETS))
+def test_iso_weightings_meet_the_iso_8041_design_goals(name):
+    goal = _iso8041_design_goal(F_THIRD_OCTAVE, *ISO_SETS[name])
+    got = np.abs(weighting_response(F_THIRD_OCTAVE, "wab", name))
+    np.testing.assert_allclose(got, goal, rtol=5e-4)
+    ss = np.abs(_ss_response(wab_matrices(name), F_THIRD_OCTAVE))
+    np.testing.assert_allclose(ss, goal, rtol=5e-4)
+    assert WEIGHTINGS[name].band.Q1 == 1 / math.sqrt(2)
+
+
+def test_wd_iso_meets_the_design_goal_and_en_keeps_its_constants():
+    from ayd_ss.weighting.wd import wd_matrices, wd_response
+
+    goal = _iso8041_design_goal(F_THIRD_OCTAVE, 2.0, 2.0, 0.63, math.inf, 1, math.inf, 1, 1.0)
+    np.testing.assert_allclose(np.abs(wd_response(F_THIRD_OCTAVE, "iso2631")), goal, rtol=5e-4)
+    np.testing.assert_allclose(np.abs(_ss_response(wd_matrices("iso2631"), F_THIRD_OCTAVE)),
+                               goal, rtol=5e-4)
+    # EN 12299 keeps its rounded Q1 = 0.71: 0.44 % off the ISO goal at 0.16-1 Hz and 40-250 Hz
+    en = np.abs(wd_response(F_THIRD_OCTAVE)) / goal - 1
+    assert 3e-3 < np.max(np.abs(en)) < 5e-3
+    with pytest.raises(ValueError, match=r"^standard='bad' is not allowed"):
+        wd_response(1.0, "bad")
+
+
+def test_en12299_keeps_the_rounded_band_limitation():
+    (na, da), (nb, db) = _en_polys()  # Q1 = 0.71
+    ref = _poly_response(na, da, F_THIRD_OCTAVE) * _poly_response(nb, db, F_THIRD_OCTAVE)
+    np.testing.assert_allclose(weighting_response(F_THIRD_OCTAVE), ref, rtol=1e-12)
+    assert EN12299_WB.band.Q1 == 0.71
+    iso_wa = np.abs(weighting_response(F_THIRD_OCTAVE, "wa", "iso8041"))
+    en_wa = np.abs(weighting_response(F_THIRD_OCTAVE, "wa", "en12299"))
+    band = (F_THIRD_OCTAVE > 0.15) & (F_THIRD_OCTAVE < 1.1) | (F_THIRD_OCTAVE > 38) & (
+        F_THIRD_OCTAVE < 260)
+    assert np.min(np.abs(en_wa / iso_wa - 1)[band]) > 1e-3

@@ -32,13 +32,12 @@ def test_wk_matches_iso_2631_1_table_3():
     f = np.array(list(ISO_TABLE_WK))
     table = np.array(list(ISO_TABLE_WK.values())) / 1000
     got = np.abs(wk_response(f))
-    # the table's 3-digit values lie within 0.7 % of Annex A's |Wk| at the nominal frequencies
-    # (largest: +0.65 % at 80 Hz, +0.43 % at 0.4-0.5 Hz). That is more than the rounding at
-    # those entries (half a unit in the third digit: 0.38 % of 132, 0.12 % of 418), so the
-    # table was not computed at exactly these frequencies and parameters; a tighter tolerance
-    # would test the table's arithmetic, not the filter
-    np.testing.assert_allclose(got, table, rtol=7e-3)
-    assert abs(complex(wk_response(1.0))) == pytest.approx(0.483, abs=5e-4)
+    # with ISO's exact Q1 = 1/sqrt(2) at the nominal frequencies, 28 of the 30 three-digit
+    # entries round to the table value and none is a full unit of the last digit away (with
+    # EN 12299's rounded Q1 = 0.71 only 16 do, 1.8 units off at 0.4-0.5 Hz and 80 Hz)
+    unit = 10 ** (np.floor(np.log10(table)) - 2)
+    assert np.all(np.abs(got - table) < unit)
+    assert abs(complex(wk_response(1.0))) == pytest.approx(0.482, abs=5e-4)
 
 
 def test_wd_at_the_iso_8041_reference_frequency():
