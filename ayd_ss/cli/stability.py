@@ -20,7 +20,11 @@ def register(sub) -> None:
     p = sub.add_parser("stability", help=HELP, description=HELP)
     add_vehicle_options(p)  # --vehicle FILE: its [lateral] table replaces the default coach
     p.add_argument("--max-speed", type=finite_float, default=600.0, metavar="KMH",
-                   help="highest speed searched, km/h (default 600)")
+                   help="highest speed searched, km/h (default 600, at most 1500: a search "
+                        "range, not an operating speed)")
+    p.add_argument("--step-kmh", type=finite_float, default=2.5, metavar="KMH",
+                   help="grid step of the search, km/h (default 2.5); instability windows "
+                        "narrower than a step are found between the grid points")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -57,7 +61,12 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(f"--max-speed={args.max_speed:g} is not allowed: expected a speed > 10 "
                        "km/h")
     veh = lateral_vehicle_from_args(args)
-    res = critical_speed(veh, max_speed_kmh=args.max_speed)
+    try:
+        res = critical_speed(veh, max_speed_kmh=args.max_speed, step_kmh=args.step_kmh)
+    except ValueError as exc:  # name the options, not the function's parameters
+        text = str(exc).replace("max_speed_kmh=", "--max-speed=").replace("step_kmh=",
+                                                                           "--step-kmh=")
+        raise CliError(text) from None
     if args.json:
         print(json.dumps(res.to_dict()))
         return 0

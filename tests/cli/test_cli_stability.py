@@ -72,3 +72,25 @@ def test_stability_bad_input_is_one_line_exit_2(argv, needle, capsys, tmp_path):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and needle in err and "Traceback" not in err
+
+
+def test_stability_finds_a_window_narrower_than_the_step(tmp_path, capsys):
+    f = tmp_path / "coach.toml"
+    f.write_text("[lateral]\nconicity = 0.3\n")
+    argv = ["stability", "--vehicle", str(f), "--k", "1e9", "--c", "2.9251e6", "--json"]
+    assert main(argv) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert 100.0 < out["critical_speed_kmh"] < 101.0 and out["mode"]["dominant_body"] == "carbody"
+    assert main([*argv, "--step-kmh", "10"]) == 0
+    again = json.loads(capsys.readouterr().out)
+    assert again["critical_speed_kmh"] == pytest.approx(out["critical_speed_kmh"], abs=0.01)
+    assert again["step_kmh"] == 10.0
+
+
+@pytest.mark.parametrize("args, name", [(["--step-kmh", "0"], "--step-kmh=0.0"),
+                                        (["--step-kmh", "-2"], "--step-kmh=-2.0"),
+                                        (["--max-speed", "5000"], "--max-speed=5000.0")])
+def test_stability_bad_search_range(capsys, args, name):
+    assert main(["stability", *args]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"{name} km/h is not allowed" in err
