@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 
 from ._common import (
     CliError,
@@ -55,6 +56,10 @@ def run(args: argparse.Namespace) -> int:
     out = res.to_dict()
     out["track"] = args.track
     fit = track.fit_error_at(args.speed / 3.6) if hasattr(track, "fit_error_at") else None
+    note = track.speed_note(args.speed) if hasattr(track, "speed_note") else None
+    if note:  # e.g. an FRA class above its permitted speed: one line, not a warning dump
+        sys.stderr.write(f"ayd-ss comfort: warning: {note}\n")
+        out["warnings"] = [note]
     if fit is not None:  # a fitted PSD table: how well it serves at this speed
         out["fit_error"] = fit.to_dict()
     if args.json:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 
 from ._common import (
     CliError,
@@ -47,10 +48,15 @@ def run(args: argparse.Namespace) -> int:
                    weighting=args.weighting)
     fit = args.track.fit_error_at(args.speed / 3.6) if hasattr(
         args.track, "fit_error_at") else None  # a fitted PSD table: how well it serves here
+    note = args.track.speed_note(args.speed) if hasattr(args.track, "speed_note") else None
+    if note:  # e.g. an FRA class above its permitted speed: one line, not a warning dump
+        sys.stderr.write(f"ayd-ss nmv: warning: {note}\n")
     if args.json:
         out = res.to_dict()
         if fit is not None:
             out["fit_error"] = fit.to_dict()
+        if note:
+            out["warnings"] = [note]
         print(json.dumps(out))
     else:
         track = (f"A={res.track_A:.4g} rad m" if res.track_A is not None

@@ -22,6 +22,13 @@ different readings of the original English-unit (cycles/ft) definition. Until th
 text is checked, treat absolute FRA levels (not trends between classes, which the ``A_v``
 ratios fix) as uncertain by that factor.
 
+Speed limits. Each class is maintained for a maximum operating speed (49 CFR 213.9(a), US
+Track Safety Standards): passenger trains 15, 30, 60, 80, 90 and 110 mph on classes 1-6
+(:data:`FRA_MAX_SPEED_MPH`; freight 10, 25, 40, 60, 80, 110 mph). A class's spectrum describes
+track fit for those speeds; above them it is track nobody would run on at that speed, and a
+comfort index computed there is an extrapolation. :meth:`FRASpectrum.speed_note` says so
+(the command line prints it as a one-line warning).
+
 Convention. ``S_FRA`` is a one-sided PSD over wavenumber in rad/m: ``var = int_0^inf S_FRA
 dOmega``. This package uses the ORE B176 convention (docs/model.md#model-track),
 ``var = (1/pi) int_0^inf S dOmega`` in m^2/(rad/m), so::
@@ -52,10 +59,16 @@ import numpy as np
 
 from .._validation import positive
 
-__all__ = ["FRA_AV", "FRA_K", "FRA_OMEGA_C", "FRASpectrum", "fra_spectrum"]
+__all__ = ["FRA_AV", "FRA_K", "FRA_OMEGA_C", "FRA_MAX_SPEED_MPH", "FRASpectrum", "fra_spectrum"]
 
 FRA_AV: dict[int, float] = {1: 1.2107, 2: 1.0181, 3: 0.6816, 4: 0.5376, 5: 0.2095, 6: 0.0339}
 """FRA vertical-profile roughness ``A_v`` (cm^2 rad/m) by track class."""
+FRA_MAX_SPEED_MPH: dict[int, float] = {1: 15.0, 2: 30.0, 3: 60.0, 4: 80.0, 5: 90.0, 6: 110.0}
+"""Maximum operating speed of passenger trains (mph) by FRA track class, 49 CFR 213.9(a)."""
+
+MPH = 1.609344
+"""km/h per mph."""
+
 FRA_K = 0.25
 """The constant ``k`` of the SI form."""
 FRA_OMEGA_C = 0.8245
@@ -77,6 +90,9 @@ class FRASpectrum:
         Constant of the SI form, 0.25.
     name : str
         Label, e.g. ``"fra6"``.
+    max_speed_kmh : float, optional
+        The class's maximum passenger-train speed (km/h; :data:`FRA_MAX_SPEED_MPH`), set by
+        :func:`fra_spectrum`; ``None``: no limit known.
 
     Examples
     --------
@@ -90,10 +106,35 @@ class FRASpectrum:
     omega_c: float = FRA_OMEGA_C
     k: float = FRA_K
     name: str = ""
+    max_speed_kmh: float | None = None
 
     def __post_init__(self) -> None:
         for field in ("A_v", "omega_c", "k"):
             object.__setattr__(self, field, positive(field, getattr(self, field)))
+        if self.max_speed_kmh is not None:
+            object.__setattr__(self, "max_speed_kmh",
+                               positive("max_speed_kmh", self.max_speed_kmh, "km/h"))
+
+    def speed_note(self, speed_kmh: float) -> str | None:
+        """A one-line warning when ``speed_kmh`` exceeds the class's permitted speed, else
+        ``None``.
+
+        Examples
+        --------
+        >>> fra_spectrum(4).speed_note(300.0)[:60]
+        'track fra4 (FRA class 4) is maintained for passenger trains '
+        >>> fra_spectrum(6).speed_note(160.0) is None
+        True
+        """
+        v = positive("speed_kmh", speed_kmh, "km/h")
+        vmax = self.max_speed_kmh
+        if vmax is None or v <= vmax * (1 + 1e-9):
+            return None
+        label = self.name or "the FRA spectrum"
+        cls = f" (FRA class {label[3:]})" if label.startswith("fra") else ""
+        return (f"track {label}{cls} is maintained for passenger trains up to "
+                f"{vmax / MPH:g} mph ({vmax:.0f} km/h, 49 CFR 213.9): at {v:g} km/h the "
+                "result is an extrapolation to track nobody runs on at that speed")
 
     @property
     def level(self) -> float:
@@ -182,4 +223,5 @@ def fra_spectrum(track_class: int) -> FRASpectrum:
     if isinstance(track_class, bool) or track_class not in FRA_AV:
         raise ValueError(f"track_class={track_class!r} is not allowed: expected an FRA class "
                          "1, 2, 3, 4, 5 or 6")
-    return FRASpectrum(A_v=FRA_AV[int(track_class)], name=f"fra{int(track_class)}")
+    k = int(track_class)
+    return FRASpectrum(A_v=FRA_AV[k], name=f"fra{k}", max_speed_kmh=FRA_MAX_SPEED_MPH[k] * MPH)

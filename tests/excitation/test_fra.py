@@ -121,3 +121,33 @@ def test_bad_input():
         FRASpectrum(A_v=-1.0)
     with pytest.raises(ValueError, match=r"^speed="):
         fra_spectrum(1).rate_shaping_matrices(0.0)
+
+
+# 49 CFR 213.9(a): maximum allowable operating speed of passenger trains by track class (mph)
+CFR_213_9_PASSENGER_MPH = {1: 15, 2: 30, 3: 60, 4: 80, 5: 90, 6: 110}
+
+
+@pytest.mark.parametrize("cls", list(CFR_213_9_PASSENGER_MPH))
+def test_fra_class_speed_limits(cls):
+    limit_kmh = CFR_213_9_PASSENGER_MPH[cls] * 1.609344
+    spec = fra_spectrum(cls)
+    assert spec.max_speed_kmh == pytest.approx(limit_kmh, rel=1e-12)
+    assert spec.speed_note(limit_kmh) is None and spec.speed_note(0.99 * limit_kmh) is None
+    note = spec.speed_note(1.01 * limit_kmh)
+    assert f"up to {CFR_213_9_PASSENGER_MPH[cls]} mph" in note and "\n" not in note
+
+
+@pytest.mark.parametrize("command", ["nmv", "comfort"])
+def test_cli_warns_in_one_line_above_the_class_speed(capsys, command):
+    import json
+
+    from ayd_ss.cli import main
+
+    assert main([command, "--speed", "300", "--track", "fra4", "--json"]) == 0
+    cap = capsys.readouterr()
+    assert cap.err.count("\n") == 1 and cap.err.startswith(f"ayd-ss {command}: warning: track "
+                                                           "fra4 (FRA class 4)")
+    assert "80 mph (129 km/h" in cap.err and "Traceback" not in cap.err
+    assert json.loads(cap.out)["warnings"] == [cap.err.split("warning: ", 1)[1].strip()]
+    assert main([command, "--speed", "150", "--track", "fra6"]) == 0  # within 110 mph
+    assert capsys.readouterr().err == ""
