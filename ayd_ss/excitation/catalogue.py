@@ -9,14 +9,20 @@ told apart by the header.
 
 from __future__ import annotations
 
-import csv
 import math
 
 import numpy as np
 
+from ..io.track_files import (
+    PROFILE_COLUMNS,
+    PSD_COLUMNS,
+    csv_header,
+    read_profile_csv,
+    read_psd_csv,
+    track_csv_kind,
+)
 from .fra import FRA_AV, FRASpectrum, fra_spectrum
-from .measured import PROFILE_COLUMNS, read_profile_csv
-from .tabulated import PSD_COLUMNS, TabulatedSpectrum, read_psd_csv
+from .tabulated import TabulatedSpectrum
 from .track import TRACK_QUALITY, track_spectrum
 
 __all__ = ["TRACK_CHOICES", "parse_track", "plot_track_spectra"]
@@ -64,14 +70,12 @@ def parse_track(text: str) -> str | float | FRASpectrum | TabulatedSpectrum:
         if k in FRA_AV:
             return fra_spectrum(k)
     if low.endswith(".csv"):
-        with open(t, newline="") as fh:
-            header = next(csv.reader(line for line in fh
-                                     if line.strip() and not line.startswith("#")), [])
-        cols = {h.strip() for h in header}
-        if set(PSD_COLUMNS) <= cols:
+        kind = track_csv_kind(t)
+        if kind == "psd":
             return read_psd_csv(t)
-        if set(PROFILE_COLUMNS) <= cols:
+        if kind == "profile":
             return read_profile_csv(t)
+        header = csv_header(t)
         raise ValueError(f"track={text!r} is not allowed: its columns {header} are neither "
                          f"{','.join(PSD_COLUMNS)} (a PSD table) nor "
                          f"{','.join(PROFILE_COLUMNS)} (a measured profile)")

@@ -21,12 +21,10 @@ import math
 import numpy as np
 from scipy.signal import welch
 
-from .tabulated import TabulatedSpectrum, _read_columns, fit_track_psd
+from ..io.track_files import PROFILE_COLUMNS, read_profile_csv  # the file format: ayd_ss.io
+from .tabulated import TabulatedSpectrum, fit_track_psd
 
 __all__ = ["PROFILE_COLUMNS", "profile_psd", "measured_spectrum", "read_profile_csv"]
-
-PROFILE_COLUMNS = ("distance_m", "irregularity_m")
-"""Header of a measured-profile CSV."""
 
 
 def profile_psd(distance, irregularity, *, nperseg: int | None = None
@@ -110,21 +108,3 @@ def measured_spectrum(distance, irregularity, *, nperseg: int | None = None,
             om_b.append(float(np.exp(np.mean(np.log(Om[sel])))))
             s_b.append(float(np.mean(S[sel])))
     return fit_track_psd(np.array(om_b), np.array(s_b), order=order, name=name)
-
-
-def read_profile_csv(path, **kwargs) -> TabulatedSpectrum:
-    """Read a measured profile (columns :data:`PROFILE_COLUMNS`) and fit its spectrum.
-
-    Parameters
-    ----------
-    path : str or path-like
-        CSV with header ``distance_m,irregularity_m``.
-    **kwargs
-        Passed to :func:`measured_spectrum`.
-
-    Returns
-    -------
-    TabulatedSpectrum
-    """
-    x, z = _read_columns(path, PROFILE_COLUMNS, "profile")
-    return measured_spectrum(x, z, name=str(path), **kwargs)

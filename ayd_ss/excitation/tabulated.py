@@ -66,7 +66,6 @@ first- and second-order sections (``x' = V A x + sqrt(V) B w``, outputs ``eta`` 
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass
 
@@ -75,6 +74,7 @@ import scipy.linalg as sla
 from scipy.optimize import least_squares
 
 from .._validation import positive
+from ..io.track_files import PSD_COLUMNS, read_psd_csv  # the file format lives in ayd_ss.io
 
 __all__ = [
     "BandFitError",
@@ -87,9 +87,6 @@ __all__ = [
     "FIT_TOLERANCE",
     "COVERAGE_LIMIT",
 ]
-
-PSD_COLUMNS = ("omega_rad_per_m", "psd_m2_per_rad_per_m")
-"""Header of a PSD table CSV."""
 
 FIT_TOLERANCE = 0.01
 """Largest relative error of the weighted variance accepted."""
@@ -655,43 +652,3 @@ def fit_track_psd(omega, psd, *, order: int | None = None, name: str = "",
     return TabulatedSpectrum(gain=gain, poles=poles, zeros=zeros, omega=table.omega,
                              psd=table.psd, fit_error=fe, name=name, resonances=res,
                              tolerance=float(tolerance))
-
-
-def _read_columns(path, columns: tuple[str, str], what: str) -> tuple[np.ndarray, np.ndarray]:
-    with open(path, newline="") as fh:
-        rows = list(csv.reader(line for line in fh if line.strip() and not line.startswith("#")))
-    if not rows:
-        raise ValueError(f"{what} {path} is empty: expected a header {','.join(columns)}")
-    header = [h.strip() for h in rows[0]]
-    try:
-        idx = [header.index(c) for c in columns]
-    except ValueError:
-        raise ValueError(f"{what} {path} has columns {header}: expected "
-                         f"{', '.join(columns)}") from None
-    data = []
-    for k, row in enumerate(rows[1:], start=2):
-        try:
-            data.append([float(row[i]) for i in idx])
-        except (ValueError, IndexError):
-            raise ValueError(f"{what} {path} line {k}: {row!r} is not allowed: expected two "
-                             "numbers") from None
-    arr = np.array(data, dtype=float).reshape(-1, 2)
-    return arr[:, 0], arr[:, 1]
-
-
-def read_psd_csv(path, *, order: int | None = None) -> TabulatedSpectrum:
-    """Read a PSD table (columns :data:`PSD_COLUMNS`, ORE convention) and fit it.
-
-    Parameters
-    ----------
-    path : str or path-like
-        CSV with header ``omega_rad_per_m,psd_m2_per_rad_per_m`` (``#`` lines ignored).
-    order : int, optional
-        See :func:`fit_track_psd`.
-
-    Returns
-    -------
-    TabulatedSpectrum
-    """
-    om, ps = _read_columns(path, PSD_COLUMNS, "PSD table")
-    return fit_track_psd(om, ps, order=order, name=str(path))
