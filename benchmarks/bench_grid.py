@@ -110,6 +110,7 @@ def _case(kind: str, n_k: int, workers: int, out: str | None) -> dict:
     import xarray as xr
 
     import ayd_ss.studies.sweep as S
+    import ayd_ss.studies.sweep.api as api
 
     xr.Dataset({"a": ("x", [1.0])})  # xarray's lazy imports (dask) before the baseline
     base = psutil.Process().memory_info().rss
@@ -129,14 +130,14 @@ def _case(kind: str, n_k: int, workers: int, out: str | None) -> dict:
     else:
         kw["jobs"] = workers
     phases = {"write_s": 0.0}
-    real_write = S._write_from_parts
+    real_write = api._write_from_parts
 
     def timed_write(*a, **k):  # the streaming of the checkpoints into the file
         t = time.perf_counter()
         real_write(*a, **k)
         phases["write_s"] = time.perf_counter() - t
 
-    S._write_from_parts = timed_write
+    api._write_from_parts = timed_write
     if client is not None:
         cpu0 = client.run(_cpu_s)
     load0 = os.getloadavg()[0]

@@ -74,7 +74,7 @@ def chunk_shape(shape: tuple[int, ...], itemsize: int, target: int | None = None
 
     Examples
     --------
-    >>> from ayd_ss.studies._store import chunk_shape
+    >>> from ayd_ss.io.sweep_store import chunk_shape
     >>> chunk_shape((50, 50, 50, 8, 3), 8)
     (13, 13, 25, 8, 3)
     >>> chunk_shape((10, 3), 8)

@@ -4,15 +4,19 @@ the index says where it came from; ``--quick`` is cheap."""
 import csv
 import dataclasses
 import datetime
+import importlib.metadata
 import re
+import sys
 import time
 from html.parser import HTMLParser
+from pathlib import Path
 
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
 import xarray as xr
 
+import ayd_ss
 from ayd_ss import Vehicle
 from ayd_ss._version import __version__
 from ayd_ss.cli import main
@@ -108,7 +112,7 @@ def test_index_shows_everything_with_captions(drawn):
         assert f"]({name})" in md
         cap = next(line for line in md.splitlines() if line.startswith(f"*{label}.*"))
         assert ("km/h" in cap or "N s/m" in cap) and ("N/m" in cap), cap
-    assert "c_opt" in md and "bounce" in md
+    assert "Optimal damping c_opt (N s/m)" in md and "bounce" in md
     parser = _Imgs()
     parser.feed((out / "report.html").read_text())
     expected = {**FIGURES, **LATERAL_FIGURES}
@@ -138,6 +142,13 @@ def test_provenance_header(report):
         assert today in text, name
         assert command in text, name
         assert "reference vehicle" in text, name
+        # the software behind the numbers: commit (this is a git checkout) and versions
+        if (Path(ayd_ss.__file__).parents[1] / ".git").exists():
+            assert re.search(r"git commit( \| |</td><td[^>]*>)[0-9a-f]{40}", text), name
+        for lib in ("numpy", "scipy", "control"):
+            version = importlib.metadata.version(lib)
+            assert f"{lib} {version}" in text, (name, lib)
+        assert f"Python {sys.version.split()[0]}" in text, name
         # the vehicle's parameter table: every field with its value
         for field in dataclasses.fields(p):
             value = getattr(p, field.name)
@@ -185,3 +196,59 @@ def test_report_tradeoff_figure(tmp_path):
     _tradeoff_figure(tmp_path, ReportSettings(), lambda path, caption="": seen.append(path))
     png = tmp_path / "fig18_stability_comfort.png"
     assert seen == [png] and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+class _Tables(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.headers, self.links, self.ids, self._th = [], [], set(), False
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        self._th = tag == "th"
+        if tag == "a" and "href" in a:
+            self.links.append(a["href"])
+        if "id" in a:
+            self.ids.add(a["id"])
+
+    def handle_data(self, data):
+        if self._th and data.strip():
+            self.headers.append(data.strip())
+
+    def handle_endtag(self, tag):
+        if tag == "th":
+            self._th = False
+
+
+def test_tables_have_readable_headers_with_units_and_the_files_are_linked(drawn):
+    out = drawn
+    page = _Tables()
+    page.feed((out / "report.html").read_text())
+    assert page.headers
+    snake = [h for h in page.headers if re.fullmatch(r"[a-z0-9]+(_[a-z0-9]+)+", h)]
+    assert not snake, snake
+    for unit in ("(N/m)", "(N s/m)", "(Hz)", "(%)"):
+        assert any(unit in h for h in page.headers), unit
+    assert "Unit" in page.headers  # the parameter table says each parameter's unit
+    md = (out / "report.md").read_text()
+    assert "| mc | 34000 | kg | carbody mass |" in md
+    # every relative link resolves: a file of the report or an anchor of the page
+    local = [h for h in page.links if "://" not in h]
+    for href in local:
+        if href.startswith("#"):
+            assert href[1:] in page.ids, href
+        else:
+            assert (out / href).is_file(), href
+    for name in ("table3.csv", "eigenfrequencies.csv", "report.md", "data/nmv_vs_c_300kmh.nc",
+                 *FIGURES):
+        assert name in local, name
+    md_links = re.findall(r"\]\(([^)#][^)]*)\)", md)
+    assert "report.html" in md_links and "table3.csv" in md_links
+    assert all((out / h).is_file() for h in md_links), md_links
+
+
+def test_design_map_grid_is_fine_enough_for_smooth_contours():
+    from ayd_ss.studies.report.settings import DESIGN_MAP_POINTS
+
+    # 5 x 5 gave jagged contours; the map must resolve the critical-speed contour
+    assert DESIGN_MAP_POINTS >= 11

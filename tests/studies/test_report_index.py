@@ -10,8 +10,9 @@ import pytest
 
 from ayd_ss.cli import main
 from ayd_ss.comfort.indices import ride_index
-from ayd_ss.studies import report as report_mod
 from ayd_ss.studies.report import ReportSettings, build_report
+from ayd_ss.studies.report import files as report_files
+from ayd_ss.studies.report import settings as report_settings
 from ayd_ss.studies.sweep import load_sweep
 
 COARSE = ReportSettings(speed_step_kmh=55.0, f_step_hz=0.5, n_c=5, dpi=30)
@@ -21,7 +22,7 @@ COARSE = ReportSettings(speed_step_kmh=55.0, f_step_hz=0.5, n_c=5, dpi=30)
 def wz_report(tmp_path_factory):
     out = tmp_path_factory.mktemp("wz")
     seen = {}
-    orig = report_mod._save
+    orig = report_files._save
 
     def spy(fig, path, dpi):
         seen[path.name] = (fig._suptitle.get_text() if fig._suptitle else "",
@@ -29,7 +30,7 @@ def wz_report(tmp_path_factory):
         orig(fig, path, dpi)
 
     mp = pytest.MonkeyPatch()
-    mp.setattr(report_mod, "_save", spy)
+    mp.setattr(report_files, "_save", spy)
     try:
         res = build_report(out, settings=COARSE, jobs=1, progress=False, index="wz")
     finally:
@@ -77,7 +78,7 @@ def test_cli_report_index_in_provenance(tmp_path, capsys):
 
 
 def test_default_index_is_nmv_and_bad_index_is_one_line(tmp_path):
-    assert report_mod._index_labels("nmv")["text"] == "NMV_z"
+    assert report_settings.index_labels("nmv")["text"] == "NMV_z"
     with pytest.raises(ValueError, match="index='comfort' is not allowed") as info:
         build_report(tmp_path / "x", quick=True, index="comfort")
     assert "\n" not in str(info.value) and not (tmp_path / "x").exists()

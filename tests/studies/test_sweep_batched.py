@@ -8,6 +8,7 @@ import pytest
 import xarray as xr
 
 import ayd_ss.studies.sweep as sweep_module
+import ayd_ss.studies.sweep.tasks as sweep_tasks
 from ayd_ss import Carbody, Maxwell, Vehicle
 from ayd_ss.excitation.fra import fra_spectrum
 from ayd_ss.model.modal import modal_analysis
@@ -19,13 +20,13 @@ FLOATS = ("nmv", "rms", "wz", "rms_wz", "rms_unweighted", "psd")
 def _both(monkeypatch, **kw):
     """The sweep with the batched closed form and with one ComfortModel per vehicle."""
     calls = []
-    real = sweep_module._grid_variances
+    real = sweep_tasks._grid_variances
 
     def counting(job, configs, s0, s1):
         calls.append(len(configs))
         return real(job, configs, s0, s1)
 
-    monkeypatch.setattr(sweep_module, "_grid_variances", counting)
+    monkeypatch.setattr(sweep_tasks, "_grid_variances", counting)
     fast = sweep(**kw, jobs=1)
     monkeypatch.setattr(sweep_module, "BATCHED", False)
     slow = sweep(**kw, jobs=1)

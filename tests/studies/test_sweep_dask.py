@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-import ayd_ss.studies.sweep as sweep_module
+import ayd_ss.studies.sweep.api as sweep_api
+import ayd_ss.studies.sweep.tasks as sweep_tasks
 from ayd_ss.studies.sweep import parts_dir, sweep
 
 
@@ -47,7 +48,7 @@ GRID = dict(speed_kmh=[80.0, 160.0, 240.0, 320.0], k=[5e6, 1e7, 2e7, 5e7], c=[2e
             chunk_size=1, modal=True)
 
 
-_REAL_RUN_CHUNK = sweep_module._run_chunk
+_REAL_RUN_CHUNK = sweep_tasks._run_chunk
 _STARTED: list[int] = []
 
 
@@ -64,7 +65,7 @@ def _slow_after_three(*args, **kwargs):
 def test_interrupted_dask_sweep_resumes_with_only_the_rest(tmp_path, monkeypatch):
     out = tmp_path / "d.nc"
     n = 4 * 3  # one vehicle per task
-    real_save = sweep_module._save_chunk
+    real_save = sweep_api._save_chunk
     saved = []
 
     def save_then_interrupt(parts, i, data, run_id):
@@ -75,17 +76,17 @@ def test_interrupted_dask_sweep_resumes_with_only_the_rest(tmp_path, monkeypatch
 
     # Tasks after the third take 0.3 s each: without that, a fast worker could finish all
     # of them before the interrupt, and the run would not be interrupted part-way.
-    real_run = sweep_module._run_chunk
+    real_run = sweep_tasks._run_chunk
     _STARTED.clear()
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
-        monkeypatch.setattr(sweep_module, "_save_chunk", save_then_interrupt)
-        monkeypatch.setattr(sweep_module, "_run_chunk", _slow_after_three)
+        monkeypatch.setattr(sweep_api, "_save_chunk", save_then_interrupt)
+        monkeypatch.setattr(sweep_tasks, "_run_chunk", _slow_after_three)
         with pytest.raises(KeyboardInterrupt):
             sweep(**GRID, executor=client, out=out)
-        monkeypatch.setattr(sweep_module, "_save_chunk", real_save)
-        monkeypatch.setattr(sweep_module, "_run_chunk", real_run)
+        monkeypatch.setattr(sweep_api, "_save_chunk", real_save)
+        monkeypatch.setattr(sweep_tasks, "_run_chunk", real_run)
         kept = sorted(p.name for p in parts_dir(out).glob("chunk-*.npz"))
         assert 3 <= len(kept) < n and not out.exists()
         # pure=False as sweep() makes it for a Client: a resubmitted key of a task
@@ -99,14 +100,14 @@ def test_interrupted_dask_sweep_resumes_with_only_the_rest(tmp_path, monkeypatch
 
 def test_a_worker_with_another_version_is_refused(tmp_path, monkeypatch):
     kw = dict(speed_kmh=[120.0, 300.0], k=[5e6, 1e7], c=5e5, chunk_size=1)
-    real = sweep_module._run_chunk
+    real = sweep_tasks._run_chunk
 
     def old_worker(*args):
         data = real(*args)
         data["version"] = np.array("0.0.1")
         return data
 
-    monkeypatch.setattr(sweep_module, "_run_chunk", old_worker)
+    monkeypatch.setattr(sweep_tasks, "_run_chunk", old_worker)
     with cf.ThreadPoolExecutor(1) as pool:
         ds = sweep(**kw, executor=pool, out=tmp_path / "v.nc")
     assert not (tmp_path / "v.nc").exists()  # nothing written from a foreign worker

@@ -29,14 +29,17 @@ def _cli(out, *extra):
                             text=True)
 
 
-def _interrupt(out, sig, minimum=2, timeout=30.0):
-    """Start the CLI sweep and send ``sig`` once ``minimum`` chunks are on disk."""
+def _interrupt(out, sig, minimum=2, timeout=300.0):
+    """Start the CLI sweep and send ``sig`` once ``minimum`` chunks are on disk (the
+    timeout is generous: on a loaded machine the start-up alone can take 30 s)."""
     proc = _cli(out)
     parts = parts_dir(out)
     t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout:
-        if len(list(parts.glob("chunk-*.npz"))) >= minimum or proc.poll() is not None:
-            break
+    while len(list(parts.glob("chunk-*.npz"))) < minimum and proc.poll() is None:
+        if time.monotonic() - t0 > timeout:
+            proc.kill()
+            proc.communicate()
+            raise AssertionError(f"fewer than {minimum} chunks after {timeout:g} s")
         time.sleep(0.01)
     assert proc.poll() is None, "the sweep finished before it could be interrupted"
     proc.send_signal(sig)
