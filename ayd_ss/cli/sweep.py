@@ -5,6 +5,9 @@ from __future__ import annotations
 import argparse
 import logging
 import math
+import os
+import re
+import signal
 import sys
 import time
 
@@ -27,7 +30,8 @@ HELP = "NMV_z over a grid of speed, k, c, alpha (and PSDs, eigenfrequencies) to 
 EPILOG = """\
 Lists are space-separated; START:STOP:STEP is an inclusive range, e.g.
   ayd-ss sweep --speed 20:350:2 --k 5e6 1e7 5e7 --c 1e5 5e5 1e6 --alpha 10 --out r.nc
-An interrupted sweep (Ctrl-C, kill) resumes when re-run with the same options and --out.
+An interrupted sweep (Ctrl-C, kill) resumes when re-run with the same options and --out;
+a finished --out of other options is replaced only with --force.
 On a dask cluster: --scheduler tcp://scheduler:8786 (no shared filesystem needed).
 """
 
@@ -42,6 +46,7 @@ def connect(address: str):
     except ImportError:
         raise CliError(f"--scheduler={address} is not allowed: dask.distributed is not "
                        "installed; expected pip install 'ayd-ss[dask]'") from None
+    _probe(address)  # before a Client exists: a failed one hangs 20 s in its __del__
     quiet = [logging.getLogger(n) for n in ("distributed", "distributed.client",
                                              "distributed.comm", "distributed.core")]
     levels = [lg.level for lg in quiet]
@@ -58,6 +63,38 @@ def connect(address: str):
         for lg, level in zip(quiet, levels):
             lg.setLevel(level)
 
+
+
+def _no_scheduler(address: str, why: str) -> CliError:
+    return CliError(f"--scheduler={address} is not allowed: no dask scheduler answered "
+                    f"({why}); expected the address of a running scheduler, e.g. "
+                    "tcp://host:8786")
+
+
+def _probe(address: str) -> None:
+    """Refuse a malformed address, or a TCP address where nothing listens, in one line.
+
+    ``distributed.Client`` raises on both too, but the half-built client then waits 20 s
+    in its ``__del__`` and prints a traceback at exit.
+    """
+    import socket
+
+    from distributed.comm.addressing import parse_address, parse_host_port
+
+    try:
+        scheme, location = parse_address(address)
+        host, port = parse_host_port(location) if scheme in ("tcp", "tls", "ws", "wss") \
+            else (None, None)
+    except (ValueError, TypeError) as exc:
+        raise _no_scheduler(address, f"malformed address: {' '.join(str(exc).split())}") \
+            from None
+    if host is None:  # another transport (inproc, ucx): the Client's own check
+        return
+    try:
+        socket.create_connection((host or "localhost", port), timeout=CONNECT_TIMEOUT_S).close()
+    except OSError as exc:
+        raise _no_scheduler(address, f"cannot connect to {host or 'localhost'}:{port}: "
+                            f"{exc.strerror or type(exc).__name__}") from None
 
 
 def parse_list(option: str, tokens: list[str]) -> list[float]:
@@ -142,6 +179,9 @@ def register(sub) -> None:
                    help="recompute everything instead of resuming")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     _paths.add_force_option(p)
+    p._option_string_actions["--force"].help = (
+        "overwrite an existing --out that ayd-ss did not write, or that holds a finished "
+        "sweep of other options")
     p.set_defaults(func=run)
 
 
@@ -197,13 +237,29 @@ def _grid_kwargs(args: argparse.Namespace) -> dict:
     return kw
 
 
+def _exit_now(code: int) -> None:
+    """End the process now, after flushing its streams.
+
+    The finished chunks are on disk (each written atomically as it arrived) and the
+    workers are killed. The interpreter's exit handlers would join the process pool's
+    management and queue threads, which can block on the killed workers' pipes
+    (minutes) or write to pipes already closed (an ignored ``OSError`` printed at exit).
+    """
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(code)
+
+
 class _StderrLines(logging.Handler):
     def emit(self, record: logging.LogRecord) -> None:
         sys.stderr.write(f"ayd-ss sweep: {record.getMessage()}\n")
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..studies.sweep import parts_dir, sweep
+    from ..studies.sweep import SweepExistsError, parts_dir, sweep
 
     _paths.check_out_file("--out", args.out, force=args.force, ours=_paths.is_ayd_ss_netcdf)
     speeds = parse_list("--speed", args.speed)
@@ -239,9 +295,14 @@ def run(args: argparse.Namespace) -> int:
                    weighting=args.weighting, index=list(dict.fromkeys(args.index)),
                    jobs=args.jobs, chunk_size=args.chunk_size, executor=client,
                    out=args.out, resume=not args.fresh, compress=args.compress,
-                   progress=False if args.no_progress else None, **kw)
+                   progress=False if args.no_progress else None, overwrite=args.force,
+                   **kw)
+    except SweepExistsError:
+        raise CliError(f"--out={args.out} is not allowed: the file holds a finished sweep of "
+                       "other options; expected a new path, the same options to reuse it, or "
+                       "--force to replace it") from None
     except ValueError as exc:  # say the CLI option, not the keyword argument
-        msg = str(exc)
+        msg = re.sub(r"^speed_kmh\[\d+\]=", "speed_kmh=", str(exc))
         for lib, opt in (("k=", "--k="), ("c=", "--c="), ("alpha_deg=", "--alpha="),
                          ("out=", "--out="),
                          ("psd_f_hz", "--psd"), ("track=", "--track="), ("speed_kmh", "--speed")):
@@ -250,9 +311,11 @@ def run(args: argparse.Namespace) -> int:
                 break
         raise CliError(msg) from None
     except KeyboardInterrupt:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C adds no traceback
         sys.stderr.write(f"ayd-ss sweep: interrupted; finished chunks are kept in "
                          f"{parts_dir(args.out)}; re-run the same command to resume\n")
-        return 130
+        _exit_now(130)
+        return 130  # not reached (kept for readers and for a patched _exit_now)
     finally:
         logger.removeHandler(handler)
         logger.setLevel(old_level)

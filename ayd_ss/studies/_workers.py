@@ -8,7 +8,7 @@ workers running forever. :func:`process_pool` starts workers that
   through :mod:`ctypes`), and, on every platform, run a daemon thread that exits the
   process once the parent's pid changes (the portable fallback);
 - ignore SIGINT: Ctrl-C goes to the whole process group, and the parent, not each worker,
-  decides what to keep; :func:`stop_pool` then terminates them at once.
+  decides what to keep; :func:`stop_pool` then kills them at once.
 """
 
 from __future__ import annotations
@@ -67,17 +67,30 @@ def process_pool(max_workers: int) -> cf.ProcessPoolExecutor:
 
 
 def stop_pool(pool: cf.ProcessPoolExecutor) -> None:
-    """Cancel the queued tasks and terminate the workers now (an interrupt)."""
+    """Cancel the queued tasks and kill the workers now (an interrupt).
+
+    Running tasks are abandoned (their chunks are recomputed on resume), so the workers
+    get SIGKILL rather than SIGTERM. The pool's task queue is told not to wait for its
+    feeder thread at exit: with the workers gone that thread can block forever on a full
+    pipe, and the interpreter's exit handlers would wait on it.
+    """
     procs = list((getattr(pool, "_processes", None) or {}).values())
-    pool.shutdown(wait=False, cancel_futures=True)
-    for p in procs:  # running tasks are abandoned: their chunks are recomputed on resume
+    call_queue = getattr(pool, "_call_queue", None)
+    if call_queue is not None:
         try:
-            p.terminate()
+            call_queue.cancel_join_thread()
+        except (AttributeError, OSError, ValueError):
+            pass
+    for p in procs:  # first: no worker picks up another task meanwhile
+        try:
+            p.kill()
         except (OSError, ValueError, AttributeError):
             pass
+    pool.shutdown(wait=False, cancel_futures=True)
+    deadline = time.monotonic() + 1.0
     for p in procs:
         try:
-            p.join(timeout=1.0)
+            p.join(timeout=max(0.0, deadline - time.monotonic()))
         except (OSError, ValueError, AttributeError, AssertionError):
             pass
 

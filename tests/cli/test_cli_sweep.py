@@ -85,3 +85,36 @@ def test_psd_and_modal_options(capsys, tmp_path):
 def test_bad_input_is_one_line(capsys, tmp_path, argv, pattern):
     _fails(capsys, ["sweep", *argv, "--out", str(tmp_path / "x.nc")], pattern)
     assert not (tmp_path / "x.nc").exists()
+
+
+def test_a_finished_sweep_of_other_options_is_not_replaced_without_force(capsys, tmp_path):
+    out = tmp_path / "big.nc"
+    first = ["sweep", "--speed", "100", "200", "300", "--k", "5e6", "1e7", "--jobs", "1",
+             "--no-progress", "--out", str(out)]
+    _run(capsys, first)
+    before = out.read_bytes()
+    other = ["sweep", "--speed", "100", "--k", "1e7", "--jobs", "1", "--no-progress",
+             "--out", str(out)]
+    line = _fails(capsys, other, f"--out={out} is not allowed")
+    assert "finished sweep" in line and "--force" in line
+    assert out.read_bytes() == before  # untouched
+    # the same options reuse the finished file; --fresh recomputes the same sweep
+    _run(capsys, first)
+    _run(capsys, [*first, "--fresh"])
+    xr.testing.assert_identical(load_sweep(out), sweep([100, 200, 300], k=[5e6, 1e7], c=5e5,
+                                                       jobs=1))
+    # --force replaces it
+    _run(capsys, [*other, "--force"])
+    assert load_sweep(out).sizes["speed_kmh"] == 1
+
+
+def test_library_refuses_to_replace_with_overwrite_false(tmp_path):
+    from ayd_ss.studies.sweep import SweepExistsError
+
+    out = tmp_path / "s.nc"
+    sweep([100, 200], k=1e7, c=5e5, jobs=1, out=out, progress=False).close()
+    with pytest.raises(SweepExistsError, match="holds a finished sweep of another grid"):
+        sweep([100], k=1e7, c=5e5, jobs=1, out=out, progress=False, overwrite=False)
+    ds = sweep([100, 200], k=1e7, c=5e5, jobs=1, out=out, progress=False, overwrite=False)
+    assert ds.sizes["speed_kmh"] == 2
+    ds.close()

@@ -99,3 +99,16 @@ def test_killed_cluster_sweep_resumes_with_only_the_rest(address, tmp_path):
     # every value, resumed or computed, equals the exact route (frequency to 1e-6)
     ref = sweep([150.0, 300.0], k=[5e6, 1e7, 2e7, 5e7], c=5e5, jobs=1)
     np.testing.assert_allclose(got.nmv, ref.nmv, rtol=1e-6)
+
+
+@pytest.mark.parametrize("address", ["garbage", "tcp://host:port", "tcp://127.0.0.1:9"])
+def test_bad_scheduler_address_fails_fast_in_one_line(tmp_path, address):
+    """The real process: no half-built Client whose __del__ waits 20 s and prints a
+    traceback at exit."""
+    proc = subprocess.run([sys.executable, "-m", "ayd_ss", "sweep", "--speed", "100",
+                           "--scheduler", address, "--out", str(tmp_path / "x.nc")],
+                          capture_output=True, text=True, timeout=300)
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 2 and len(lines) == 1, proc.stderr
+    assert f"--scheduler={address} is not allowed" in lines[0]
+    assert "expected the address of a running scheduler" in lines[0]

@@ -1,0 +1,87 @@
+"""Ctrl-C during ``ayd-ss sweep --jobs 2``: the process ends within 2 s of the signal, with
+one line on stderr and exit code 130, every time; the finished tasks stay on disk."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from ayd_ss.studies.sweep import parts_dir
+
+# Frequency integration: about 0.6 s per vehicle and speed, so tasks of 2 vehicles are
+# running when the signal comes, on both workers.
+ARGV = ["--speed", "100", "200", "300", "--k", "5e6", "1e7", "2e7", "3e7", "5e7", "1e8",
+        "--c", "5e5", "--method", "frequency", "--chunk-size", "2", "--jobs", "2",
+        "--no-progress"]
+RUNS = 20
+
+
+def _children(pid: int) -> set[int]:
+    out = set()
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                with open(f"/proc/{d}/stat") as fh:
+                    fields = fh.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid and fields[0] != "Z":
+                out.add(int(d))
+    return out
+
+
+def _one_run(out, delay: float):
+    proc = subprocess.Popen([sys.executable, "-m", "ayd_ss", "sweep", *ARGV, "--out", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 120.0:  # both workers started and a task finished
+        if len(_children(proc.pid)) >= 2 and any(parts_dir(out).glob("chunk-*.npz")):
+            break
+        assert proc.poll() is None, proc.communicate()
+        time.sleep(0.01)
+    workers = _children(proc.pid)
+    time.sleep(delay)  # land the signal at different moments of the run
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    try:
+        _, err = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        _, err = proc.communicate()
+        return None, err, workers
+    return time.monotonic() - sent, err, (proc.returncode, workers)
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_ctrl_c_ends_within_2_s_with_one_line_every_time(tmp_path):
+    failures = []
+    for run in range(RUNS):
+        out = tmp_path / f"s{run}.nc"
+        seconds, err, info = _one_run(out, delay=0.05 * (run % 8))
+        if seconds is None:
+            failures.append(f"run {run}: still running 30 s after SIGINT: {err!r}")
+            for w in info:
+                try:
+                    os.kill(w, signal.SIGKILL)
+                except OSError:
+                    pass
+            continue
+        code, workers = info
+        lines = err.strip().splitlines()
+        if code != 130 or seconds >= 2.0 or len(lines) != 1 \
+                or "re-run the same command to resume" not in lines[0]:
+            failures.append(f"run {run}: rc {code}, {seconds:.2f} s, stderr {err!r}")
+        left = [w for w in workers if os.path.exists(f"/proc/{w}")
+                and open(f"/proc/{w}/stat").read().rsplit(")", 1)[1].split()[0] != "Z"]
+        if left:
+            failures.append(f"run {run}: workers {left} outlived the sweep")
+            for w in left:
+                os.kill(w, signal.SIGKILL)
+        if not any(parts_dir(out).glob("chunk-*.npz")) or out.exists():
+            failures.append(f"run {run}: the finished tasks were not kept")
+    assert not failures, "\n".join(failures)
