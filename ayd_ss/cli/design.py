@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 
 from ._common import CliError, add_speed_option, add_track_option, finite_float
 
@@ -41,6 +42,9 @@ def register(sub) -> None:
     p.add_argument("--max-speed", type=finite_float, default=None, metavar="KMH",
                    help="highest speed of the critical-speed search, km/h (default: the "
                         "larger of 600 and --min-critical-speed)")
+    p.add_argument("--no-refine", action="store_true",
+                   help="keep the best grid point (default: refine it between its neighbours "
+                        "on two finer 5x5 grids)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -73,7 +77,7 @@ def _vertical_from_file(path: str | None, point: str):
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from ..studies.design_map import POINT_NAMES, best_design, design_map
+    from ..studies.design_map import POINT_NAMES, best_design, design_map, refine_design
     from .stability import lateral_from_file
 
     if args.speed <= 0:
@@ -98,12 +102,23 @@ def run(args: argparse.Namespace) -> int:
     if vertical is None and args.point not in POINT_NAMES:
         raise CliError(f"--point={args.point} is not allowed: expected one of "
                        f"{', '.join(POINT_NAMES)} (or a point of the --vehicle file)")
-    ds = design_map(ks, cs, alpha_deg=args.alpha, speed_kmh=args.speed, point=args.point,
-                    track=args.track, params=params, max_speed_kmh=vmax, vehicle=vertical)
+    map_kw = dict(alpha_deg=args.alpha, speed_kmh=args.speed, point=args.point,
+                  track=args.track, params=params, max_speed_kmh=vmax, vehicle=vertical)
+    ds = design_map(ks, cs, **map_kw)
     if vertical is not None:
         ds.attrs["vertical_vehicle"] = str(args.vehicle)
     best = best_design(ds, args.min_critical_speed)
+    if not args.no_refine:
+        best = refine_design(best, ds, **map_kw)
     out = best.to_dict(ds)
+    if best.edge:
+        limits = {"k min": f"k = {best.k:.4g} N/m is the bottom of --k-range",
+                  "k max": f"k = {best.k:.4g} N/m is the top of --k-range",
+                  "c min": f"c = {best.c:.4g} N s/m is the bottom of --c-range",
+                  "c max": f"c = {best.c:.4g} N s/m is the top of --c-range"}
+        sys.stderr.write("ayd-ss design: warning: the optimum lies on the edge of the grid ("
+                         + "; ".join(limits[e] for e in best.edge)
+                         + "); the best damper may lie outside: widen the range\n")
     if args.vehicle is not None:
         out["vehicle"] = args.vehicle
     if args.json:
@@ -114,7 +129,8 @@ def run(args: argparse.Namespace) -> int:
         return 0
     vc = ("no instability below " f"{vmax:g} km/h" if out["critical_speed_kmh"] is None
           else f"{best.critical_speed_kmh:.1f} km/h")
-    print(f"best anti-yaw damper on a {args.n}x{args.n} grid: k={best.k:.4g} N/m, "
+    how = "grid" if args.no_refine else "grid, refined"
+    print(f"best anti-yaw damper on a {args.n}x{args.n} {how}: k={best.k:.4g} N/m, "
           f"c={best.c:.4g} N s/m (alpha={args.alpha:g} deg)")
     print(f"NMV_z at {args.point}, {args.speed:g} km/h: {best.nmv_z:.4f} "
           f"(without anti-yaw dampers {ds.attrs['nmv_z_no_ayd']:.4f}); critical speed: {vc}")

@@ -15,17 +15,19 @@ speed reaches a required value.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from .._units import kmh_to_ms
 from .._validation import in_range, one_of, positive
 from ..lateral.model import LateralVehicle
 from ..lateral.parameters import LateralParameters
 from ..lateral.stability import critical_speed
 
-__all__ = ["design_map", "best_design", "Design", "POINT_NAMES"]
+__all__ = ["design_map", "best_design", "refine_design", "Design", "POINT_NAMES"]
 
 POINT_NAMES = {"C": "center", "B1": "front", "B2": "rear"}
 """Carbody points of the vertical comfort index: C (centre), B1 (front bogie), B2 (rear)."""
@@ -101,7 +103,8 @@ def design_map(
     k_arr = _grid("k_values", k_values, np.logspace(6, 8, 9))
     c_arr = _grid("c_values", c_values, np.logspace(5, math.log10(5e6), 9))
     alpha_deg = in_range("alpha_deg", alpha_deg, 0.0, 90.0, "deg")
-    speed_kmh = positive("speed_kmh", speed_kmh, "km/h")
+    kmh_to_ms(speed_kmh, "speed_kmh")  # the one speed check: (0, 600] km/h
+    speed_kmh = float(speed_kmh)
     if vehicle is None:
         vehicle = Vehicle()
     elif not isinstance(vehicle, Vehicle):
@@ -157,9 +160,15 @@ class Design:
     min_critical_speed_kmh: float
     feasible_points: int
     grid_points: int
+    edge: tuple[str, ...] = ()
+    """Where the choice lies on the edge of the searched ranges: ``"k min"``, ``"k max"``,
+    ``"c min"``, ``"c max"`` (the optimum may lie beyond it)."""
+    grid_choice: tuple[float, float, float] | None = None
+    """``(k, c, nmv_z)`` of the grid point that :func:`refine_design` started from."""
 
     def to_dict(self, ds=None) -> dict:
-        out = {"k": self.k, "c": self.c, "nmv_z": self.nmv_z,
+        out = {"k": self.k, "c": self.c, "nmv_z": self.nmv_z, "on_edge": bool(self.edge),
+               "edge": list(self.edge),
                "critical_speed_kmh": (None if self.critical_speed_kmh is None
                                       or math.isinf(self.critical_speed_kmh)
                                       else self.critical_speed_kmh),
@@ -168,6 +177,8 @@ class Design:
         if self.k is not None and math.isinf(self.critical_speed_kmh or 0.0) and ds is not None:
             out["note"] = (f"no instability below {ds.attrs['max_speed_kmh']:g} km/h for the "
                            "chosen damper")
+        if self.grid_choice is not None:
+            out["grid_k"], out["grid_c"], out["grid_nmv_z"] = self.grid_choice
         if self.k is None:
             out["message"] = (f"no (k, c) on the grid reaches a critical speed of "
                               f"{self.min_critical_speed_kmh:g} km/h")
@@ -214,5 +225,64 @@ def best_design(ds, min_critical_speed_kmh: float) -> Design:
         return Design(None, None, None, None, vmin, 0, vc.size)
     masked = np.where(ok, nz, np.inf)
     i, j = np.unravel_index(int(np.argmin(masked)), masked.shape)
-    return Design(float(ds["k"].values[i]), float(ds["c"].values[j]), float(nz[i, j]),
-                  float(vc[i, j]), vmin, n, vc.size)
+    k, c = float(ds["k"].values[i]), float(ds["c"].values[j])
+    return Design(k, c, float(nz[i, j]), float(vc[i, j]), vmin, n, vc.size,
+                  edge=_edge(k, c, ds["k"].values, ds["c"].values))
+
+
+def _edge(k: float, c: float, ks, cs) -> tuple[str, ...]:
+    where = []
+    for name, v, axis in (("k", k, ks), ("c", c, cs)):
+        if len(axis) > 1 and v <= axis[0] * (1 + 1e-12):
+            where.append(f"{name} min")
+        elif len(axis) > 1 and v >= axis[-1] * (1 - 1e-12):
+            where.append(f"{name} max")
+    return tuple(where)
+
+
+def _between(axis, v: float, n: int) -> np.ndarray:
+    """``n`` log-spaced values between the neighbours of ``v`` on ``axis`` (and ``v``)."""
+    i = int(np.argmin(np.abs(np.log(axis) - math.log(v))))
+    lo, hi = axis[max(i - 1, 0)], axis[min(i + 1, len(axis) - 1)]
+    return np.unique(np.append(np.geomspace(lo, hi, n), v))
+
+
+def refine_design(design: Design, ds, *, n: int = 5, rounds: int = 2, **map_kwargs) -> Design:
+    """Refine a grid choice between its neighbours on finer log grids.
+
+    Each round evaluates a :func:`design_map` of ``n`` x ``n`` (k, c) values between the
+    neighbours of the current choice (never beyond the first grid's ranges) and keeps its
+    :func:`best_design`. The result's ``edge`` says whether it lies on the first grid's
+    range limits, where the true optimum may lie outside the searched ranges.
+
+    Parameters
+    ----------
+    design : Design
+        From :func:`best_design` on ``ds``.
+    ds : xarray.Dataset
+        The :func:`design_map` of ``design``.
+    n, rounds : int
+        Values per axis of each refinement grid, and the number of refinements.
+    **map_kwargs
+        The keywords ``ds`` was made with (``alpha_deg``, ``speed_kmh``, ``point``,
+        ``track``, ``params``, ``max_speed_kmh``, ``vehicle``...).
+
+    Returns
+    -------
+    Design
+        The refined choice (its ``feasible_points`` and ``grid_points`` are the first
+        grid's), with ``grid_choice`` the grid point it started from.
+    """
+    if design.k is None:
+        return design
+    ks0, cs0 = np.asarray(ds["k"].values, float), np.asarray(ds["c"].values, float)
+    best, ks, cs = design, ks0, cs0
+    for _ in range(int(rounds)):
+        ks, cs = _between(ks, best.k, n), _between(cs, best.c, n)
+        sub = design_map(ks, cs, **map_kwargs)
+        cand = best_design(sub, design.min_critical_speed_kmh)
+        if cand.k is not None and cand.nmv_z <= best.nmv_z:
+            best = cand
+    return dataclasses.replace(
+        best, feasible_points=design.feasible_points, grid_points=design.grid_points,
+        edge=_edge(best.k, best.c, ks0, cs0), grid_choice=(design.k, design.c, design.nmv_z))

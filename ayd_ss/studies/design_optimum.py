@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._units import kmh_to_ms
+from .._units import speeds_kmh_to_ms
 from .._validation import ConvergenceError, one_of
 from ..comfort.gradients import (
     AFFINE_FIELDS,
@@ -177,12 +177,8 @@ def optimal_design(
     template = template_vehicle(vehicle, params, "optimal_design")
     params = template.params
     point_rows([p.name for p in template.description.points], (point,), "point")
+    speeds_kmh_to_ms(speeds_kmh, "speeds_kmh")  # the one speed check: (0, 600] km/h
     sp = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
-    if sp.ndim != 1 or sp.size == 0:
-        raise ValueError(f"speeds_kmh={speeds_kmh!r} is not allowed: expected one or more "
-                         "speeds (km/h)")
-    for v in sp:
-        kmh_to_ms(v)
     if weights is None:
         w = np.full(sp.size, 1.0 / sp.size)
     else:
