@@ -11,10 +11,14 @@ pools for the duration of a block, through :mod:`threadpoolctl`, so the user set
 from __future__ import annotations
 
 import functools
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from typing import ParamSpec, TypeVar
 
-__all__ = ["single_threaded_blas", "limit_process_to_one_thread"]
+P = ParamSpec("P")
+R = TypeVar("R")
+
+__all__ = ["single_threaded_blas", "one_blas_thread", "limit_process_to_one_thread"]
 
 
 @functools.lru_cache(maxsize=1)
@@ -55,6 +59,18 @@ def single_threaded_blas() -> Iterator[None]:
         return
     with controller.limit(limits=1):
         yield
+
+
+def one_blas_thread(func: Callable[P, R]) -> Callable[P, R]:
+    """Decorator: run ``func`` inside :func:`single_threaded_blas` (same signature and
+    docstring)."""
+
+    @functools.wraps(func)
+    def wrapper(*args: P.args, **kwargs: P.kwargs) -> R:
+        with single_threaded_blas():
+            return func(*args, **kwargs)
+
+    return wrapper
 
 
 def limit_process_to_one_thread() -> None:

@@ -2,7 +2,10 @@
 
 Run from the repository root::
 
-    OPENBLAS_NUM_THREADS=1 PYTHONPATH=$PWD python benchmarks/bench_report.py [--repeats 2]
+    PYTHONPATH=$PWD python benchmarks/bench_report.py [--repeats 2]
+
+No thread variable is needed: the report limits BLAS to one thread itself
+(:mod:`ayd_ss._threads`), as a user who sets nothing runs it.
 
 Each run is a fresh ``python -m ayd_ss report --jobs 1 --no-progress [--quick]`` process
 into a new temporary directory (so imports count, as they do for a user). Printed per

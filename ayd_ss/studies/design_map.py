@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._threads import one_blas_thread
 from .._units import kmh_to_ms
 from .._validation import in_range, one_of, positive
 from ..lateral.model import LateralVehicle
@@ -40,6 +41,7 @@ def _grid(name: str, values, default) -> np.ndarray:
     return np.unique(arr)
 
 
+@one_blas_thread  # one small eigenproblem after another
 def design_map(
     k_values=None,
     c_values=None,

@@ -31,6 +31,7 @@ import sys
 import time
 from pathlib import Path
 
+from ..._threads import one_blas_thread
 from .._workers import process_pool, stop_pool
 from . import figures as F
 from . import study
@@ -54,6 +55,7 @@ __all__ = ["ReportSettings", "ReportResult", "build_report", "report_conflicts",
            "USER_FIGURES", "LATERAL_FIGURES", "MANIFEST"]
 
 
+@one_blas_thread  # small matrices throughout: BLAS threads only contend
 def build_report(
     out_dir: str | os.PathLike,
     *,
