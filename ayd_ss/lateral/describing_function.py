@@ -40,7 +40,7 @@ from .parameters import LateralParameters
 from .stability import critical_speed
 
 __all__ = ["TOLERANCE", "HuntingPoint", "HuntingMap", "hunting_amplitude_map",
-           "neutral_cycle", "lateral_vehicle_with_dampings"]
+           "neutral_cycle", "lateral_vehicle_with_dampings", "plot_bifurcation"]
 
 TOLERANCE = 1e-6
 """Relative tolerance on every damper's ``c_eq`` at the fixed point."""
@@ -356,3 +356,37 @@ def replace_damper(vehicle: LateralVehicle, law: NonlinearDamper) -> LateralVehi
 
 
 
+
+
+def plot_bifurcation(m: HuntingMap, ax=None, *, amplitude_mm: float | None = None):
+    """Plot the bifurcation curve, speed against lateral amplitude.
+
+    Parameters
+    ----------
+    m : HuntingMap
+    ax : matplotlib Axes, optional
+    amplitude_mm : float, optional
+        Mark the nonlinear critical speed for this perturbation size.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    import matplotlib.pyplot as plt
+
+    ax = ax or plt.gca()
+    x, y = m.amplitudes_mm, m.speeds_kmh
+    if m.linear_critical_speed_kmh is not None:
+        x = np.concatenate([[0.0], x])
+        y = np.concatenate([[m.linear_critical_speed_kmh], y])
+    ax.plot(y, x, "o-", label=f"describing function ({m.branch})")
+    if amplitude_mm is not None:
+        v = m.nonlinear_critical_speed(amplitude_mm)
+        if v is not None:
+            ax.plot([v], [amplitude_mm], "s", color="C3",
+                    label=f"{amplitude_mm:g} mm: {v:.0f} km/h")
+    ax.set_xlabel("speed (km/h)")
+    ax.set_ylabel("hunting amplitude (mm)")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return ax

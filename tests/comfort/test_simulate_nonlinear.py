@@ -1,0 +1,109 @@
+"""The nonlinear time-domain simulation: the truth the equivalent linearisation is checked by."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from ayd_ss import Vehicle, evaluate
+from ayd_ss.comfort.equivalent_linear import ERROR_TABLE, equivalent_linear_nmv, estimated_error
+from ayd_ss.comfort.simulate import simulate_comfort, simulate_nonlinear
+from ayd_ss.dampers import BlowOffDamper, Maxwell
+from ayd_ss.dampers.nonlinear_dynamics import PiecewiseLinearStepper
+
+SPEED = 250.0
+
+
+def test_stepper_single_maxwell_against_fine_explicit_integration():
+    """A mass on a bilinear Maxwell element, released from a displacement: the stepper at
+    1 ms against RK45 at tight tolerance on the same ODE (independent integrator)."""
+    from scipy.integrate import solve_ivp
+
+    from ayd_ss.dampers.nonlinear_dynamics import DamperChannel
+
+    law = BlowOffDamper(k_s=1e5, c1=2e3, c2=2e2, v0=0.05)
+    m, k = 10.0, 4e3  # a mass on a spring k, and the damper to ground
+    # states [x, xdot, r]; r' = xdot - f^-1(k_s r); m x'' = -k x - k_s r
+    c = law.c1
+    A = np.array([[0, 1, 0], [-k / m, 0, -law.k_s / m], [0, 1, -law.k_s / c]])
+    st = PiecewiseLinearStepper(A, np.zeros((3, 0)), [DamperChannel("d", 2, law.k_s,
+                                                                    law.k_s / c, c)],
+                                [law], 1e-3)
+    x0 = np.array([[0.05], [0.0], [0.0]])
+    _, Y, vel = st.run(x0, 2000, outputs=np.eye(3))
+
+    def rhs(t, y):
+        x, v, r = y
+        return [v, (-k * x - law.k_s * r) / m, v - float(law.velocity(law.k_s * r))]
+
+    ref = solve_ivp(rhs, (0, 2.0), x0[:, 0], rtol=1e-10, atol=1e-13, method="Radau",
+                    t_eval=np.arange(2001) * 1e-3)
+    assert np.max(np.abs(Y[0, 0] - ref.y[0])) < 2e-3 * 0.05
+    assert np.max(np.abs(vel[0, 0])) > 2 * law.v0  # the knee is crossed
+
+
+def test_linear_law_reproduces_simulate_comfort_realisation():
+    """c1 = c2: the same realisations and hold as simulate_comfort, so the same record."""
+    veh = Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e5, 0.01))
+    nl = simulate_nonlinear(veh, SPEED, realisations=2, duration_s=300.0, fs=500.0)
+    lin = simulate_comfort(SPEED, duration_s=300.0, seed=0, fs=500.0, k=1e7, c=5e5,
+                           warmup_s=nl.warmup_s)
+    for p in ("C", "B1", "B2"):
+        assert nl.points[p].per_realisation[0] == pytest.approx(lin[p].rms, rel=1e-6)
+
+
+def test_bad_arguments():
+    veh = Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, 0.01))
+    with pytest.raises(ValueError, match="realisations=1"):
+        simulate_nonlinear(veh, SPEED, realisations=1)
+    with pytest.raises(ValueError, match="fs=100"):
+        simulate_nonlinear(veh, SPEED, fs=100.0)
+    with pytest.raises(ValueError, match="speed"):
+        simulate_nonlinear(veh, 700.0)
+
+
+@pytest.mark.slow
+def test_linear_limit_matches_h2_within_monte_carlo_error():
+    veh = Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, 1e6))  # v0 -> inf
+    sim = simulate_nonlinear(veh, SPEED, realisations=20, duration_s=200.0, fs=500.0,
+                             batch=10)
+    ref = evaluate(Vehicle(damper=Maxwell(1e7, 5e5)), SPEED)
+    for p in ("C", "B1", "B2"):
+        se = sim[p].rms_se
+        assert se / sim[p].rms < 0.005
+        assert abs(sim[p].rms - ref[p].rms) < 3 * se
+    for d in sim.dampers.values():
+        assert d.kurtosis == pytest.approx(3.0, abs=0.15)  # Gaussian
+
+
+# six cases, sigma_v / v0 of the busiest damper from about 0.3 to 5 at 250 km/h
+V0S = (0.02, 0.01, 0.005, 0.003, 0.0025, 0.002)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("v0", V0S)
+def test_equivalent_linear_against_simulation(v0):
+    veh = Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, v0))
+    el = equivalent_linear_nmv(veh, SPEED, warn=False)
+    sim = simulate_nonlinear(veh, SPEED, realisations=8, duration_s=100.0, batch=8)
+    info = el.info["equivalent_linear"]
+    ratio = max(d["sigma_v_over_v0"] for d in info["dampers"].values())
+    assert 0.25 < ratio < 6
+    for p in ("C", "B1", "B2"):
+        assert el[p].rms == pytest.approx(sim[p].rms, rel=0.10)
+    # the tabulated error estimate against the simulation, within the MC error + 2 points
+    actual = 1.0 - el["C"].rms / sim["C"].rms
+    r = info["dampers"]["ayd_front_outer"]["sigma_v_over_v0"]
+    est = estimated_error(r, 5e5, 5e4)
+    assert abs(actual - est) < 2 * sim["C"].rms_se / sim["C"].rms + 0.02
+    # a warning exactly where the estimate exceeds 2 %
+    assert ("warning" in el.info) == (info["estimated_error"] > 0.02)
+
+
+def test_error_table_is_monotone_and_zero_at_zero():
+    x, y = np.array(ERROR_TABLE).T
+    assert y[0] == 0 and np.all(np.diff(x) > 0) and np.all(np.diff(y) >= 0)
+    assert estimated_error(2.0, 5e5, 5e5) == 0.0  # no knee, no error
+    assert math.isclose(estimated_error(0.0, 5e5, 5e4), 0.0)
