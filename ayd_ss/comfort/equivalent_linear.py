@@ -52,7 +52,7 @@ from .plant import Plant, PointMap
 
 __all__ = ["TOLERANCE", "ANDERSON_MEMORY", "WARN_ERROR", "ERROR_TABLE",
            "EquivalentLinearWarning", "DamperLinearisation", "Linearisation", "linearise",
-           "equivalent_linear_nmv", "estimated_error"]
+           "equivalent_linear_nmv", "estimated_error", "has_nonlinear"]
 
 TOLERANCE = 1e-5
 """Default relative tolerance on every ``c_eq`` at the fixed point."""
@@ -182,6 +182,16 @@ def _gaussian(law: NonlinearDamper, sigma: float) -> float:
         if d != 0.0:
             out += d * (math.erfc(vk / (sigma * math.sqrt(2.0))) if sigma > 0 else 0.0)
     return out
+
+
+def has_nonlinear(vehicle) -> bool:
+    """Whether a Vehicle or VehicleDescription has an element with a nonlinear law (the
+    test that routes a comfort evaluation to :func:`equivalent_linear_nmv`)."""
+    if isinstance(vehicle, Vehicle):
+        return isinstance(vehicle.damper, NonlinearDamper)
+    if isinstance(vehicle, VehicleDescription):
+        return any(isinstance(e.law, NonlinearDamper) for e in vehicle.elements)
+    return False
 
 
 def _description(vehicle) -> VehicleDescription:
