@@ -66,14 +66,17 @@ WARN_ERROR = 0.02
 """Estimated relative error of the weighted RMS above which a result carries a warning."""
 
 ERROR_TABLE = (
-    # sigma_v / v0, relative error of the equivalent-linear weighted RMS at C (low: > 0),
-    # at c2 / c1 = 0.1; measured against simulate_nonlinear (benchmarks/bench_nonlinear.py)
+    # sigma_v / v0 of the busiest damper, relative error of the equivalent-linear weighted
+    # RMS at C (> 0: it reads low), for c2 / c1 = 0.1: the paper's coach at 250 km/h on the
+    # low-quality track, k_s = 1e7, c1 = 5e5, c2 = 5e4, against simulate_nonlinear (8 x 100
+    # s; benchmarks/bench_nonlinear.py --simulate --realisations 8 --duration 100). Below
+    # 0.6 the measured differences (-0.8 %, -0.8 %, -0.2 % at 0.12, 0.30, 0.62) are within
+    # 1.5 standard errors of zero and are tabulated as zero.
     (0.0, 0.0),
-    (0.5, 0.005),
-    (1.0, 0.03),
-    (1.5, 0.04),
-    (3.0, 0.07),
-    (5.0, 0.09),
+    (0.6, 0.0),
+    (1.5, 0.030),
+    (2.84, 0.053),
+    (4.56, 0.053),
 )
 """Tabulated error of the Gaussian linearisation against ``sigma_v / v0`` for a law with
 ``c2 / c1 = 0.1``; :func:`estimated_error` interpolates it and scales it by the size of

@@ -87,7 +87,8 @@ V0S = (0.02, 0.01, 0.005, 0.003, 0.0025, 0.002)
 def test_equivalent_linear_against_simulation(v0):
     veh = Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, v0))
     el = equivalent_linear_nmv(veh, SPEED, warn=False)
-    sim = simulate_nonlinear(veh, SPEED, realisations=8, duration_s=100.0, batch=8)
+    # other seeds than the benchmark that made ERROR_TABLE: an independent check of it
+    sim = simulate_nonlinear(veh, SPEED, realisations=8, duration_s=100.0, batch=8, seed=100)
     info = el.info["equivalent_linear"]
     ratio = max(d["sigma_v_over_v0"] for d in info["dampers"].values())
     assert 0.25 < ratio < 6
