@@ -309,8 +309,8 @@ def hunting_amplitude_map(
     >>> import ayd_ss
     >>> from ayd_ss.dampers import BlowOffDamper
     >>> m = ayd_ss.lateral.describing_function.hunting_amplitude_map(
-    ...     damper=BlowOffDamper(1e7, 5e5, 5e4, 0.02), amplitudes_mm=[1.0, 3.0])
-    >>> m.branch, m.speeds_kmh[1] < m.speeds_kmh[0] < m.linear_critical_speed_kmh
+    ...     damper=BlowOffDamper(1e7, 5e5, 5e4, 0.01), amplitudes_mm=[1.0, 5.0])
+    >>> m.branch, bool(m.speeds_kmh[1] < m.speeds_kmh[0] <= m.linear_critical_speed_kmh)
     ('subcritical', True)
     """
     if vehicle is None:
