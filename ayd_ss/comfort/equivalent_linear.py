@@ -52,7 +52,7 @@ from .plant import Plant, PointMap
 
 __all__ = ["TOLERANCE", "ANDERSON_MEMORY", "WARN_ERROR", "ERROR_TABLE",
            "EquivalentLinearWarning", "DamperLinearisation", "Linearisation", "linearise",
-           "equivalent_linear_nmv", "estimated_error"]
+           "equivalent_linear_nmv", "estimated_error", "has_nonlinear"]
 
 TOLERANCE = 1e-5
 """Default relative tolerance on every ``c_eq`` at the fixed point."""
@@ -66,14 +66,17 @@ WARN_ERROR = 0.02
 """Estimated relative error of the weighted RMS above which a result carries a warning."""
 
 ERROR_TABLE = (
-    # sigma_v / v0, relative error of the equivalent-linear weighted RMS at C (low: > 0),
-    # at c2 / c1 = 0.1; measured against simulate_nonlinear (benchmarks/bench_nonlinear.py)
+    # sigma_v / v0 of the busiest damper, relative error of the equivalent-linear weighted
+    # RMS at C (> 0: it reads low), for c2 / c1 = 0.1: the paper's coach at 250 km/h on the
+    # low-quality track, k_s = 1e7, c1 = 5e5, c2 = 5e4, against simulate_nonlinear (8 x 100
+    # s; benchmarks/bench_nonlinear.py --simulate --realisations 8 --duration 100). Below
+    # 0.6 the measured differences (-0.8 %, -0.8 %, -0.2 % at 0.12, 0.30, 0.62) are within
+    # 1.5 standard errors of zero and are tabulated as zero.
     (0.0, 0.0),
-    (0.5, 0.005),
-    (1.0, 0.03),
-    (1.5, 0.04),
-    (3.0, 0.07),
-    (5.0, 0.09),
+    (0.6, 0.0),
+    (1.5, 0.030),
+    (2.84, 0.053),
+    (4.56, 0.053),
 )
 """Tabulated error of the Gaussian linearisation against ``sigma_v / v0`` for a law with
 ``c2 / c1 = 0.1``; :func:`estimated_error` interpolates it and scales it by the size of
@@ -182,6 +185,16 @@ def _gaussian(law: NonlinearDamper, sigma: float) -> float:
         if d != 0.0:
             out += d * (math.erfc(vk / (sigma * math.sqrt(2.0))) if sigma > 0 else 0.0)
     return out
+
+
+def has_nonlinear(vehicle) -> bool:
+    """Whether a Vehicle or VehicleDescription has an element with a nonlinear law (the
+    test that routes a comfort evaluation to :func:`equivalent_linear_nmv`)."""
+    if isinstance(vehicle, Vehicle):
+        return isinstance(vehicle.damper, NonlinearDamper)
+    if isinstance(vehicle, VehicleDescription):
+        return any(isinstance(e.law, NonlinearDamper) for e in vehicle.elements)
+    return False
 
 
 def _description(vehicle) -> VehicleDescription:

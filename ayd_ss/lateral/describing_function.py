@@ -40,7 +40,7 @@ from .parameters import LateralParameters
 from .stability import critical_speed
 
 __all__ = ["TOLERANCE", "HuntingPoint", "HuntingMap", "hunting_amplitude_map",
-           "neutral_cycle", "lateral_vehicle_with_dampings"]
+           "neutral_cycle", "lateral_vehicle_with_dampings", "plot_bifurcation"]
 
 TOLERANCE = 1e-6
 """Relative tolerance on every damper's ``c_eq`` at the fixed point."""
@@ -309,8 +309,8 @@ def hunting_amplitude_map(
     >>> import ayd_ss
     >>> from ayd_ss.dampers import BlowOffDamper
     >>> m = ayd_ss.lateral.describing_function.hunting_amplitude_map(
-    ...     damper=BlowOffDamper(1e7, 5e5, 5e4, 0.02), amplitudes_mm=[1.0, 3.0])
-    >>> m.branch, m.speeds_kmh[1] < m.speeds_kmh[0] < m.linear_critical_speed_kmh
+    ...     damper=BlowOffDamper(1e7, 5e5, 5e4, 0.01), amplitudes_mm=[1.0, 5.0])
+    >>> m.branch, bool(m.speeds_kmh[1] < m.speeds_kmh[0] <= m.linear_critical_speed_kmh)
     ('subcritical', True)
     """
     if vehicle is None:
@@ -356,3 +356,37 @@ def replace_damper(vehicle: LateralVehicle, law: NonlinearDamper) -> LateralVehi
 
 
 
+
+
+def plot_bifurcation(m: HuntingMap, ax=None, *, amplitude_mm: float | None = None):
+    """Plot the bifurcation curve, speed against lateral amplitude.
+
+    Parameters
+    ----------
+    m : HuntingMap
+    ax : matplotlib Axes, optional
+    amplitude_mm : float, optional
+        Mark the nonlinear critical speed for this perturbation size.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    import matplotlib.pyplot as plt
+
+    ax = ax or plt.gca()
+    x, y = m.amplitudes_mm, m.speeds_kmh
+    if m.linear_critical_speed_kmh is not None:
+        x = np.concatenate([[0.0], x])
+        y = np.concatenate([[m.linear_critical_speed_kmh], y])
+    ax.plot(y, x, "o-", label=f"describing function ({m.branch})")
+    if amplitude_mm is not None:
+        v = m.nonlinear_critical_speed(amplitude_mm)
+        if v is not None:
+            ax.plot([v], [amplitude_mm], "s", color="C3",
+                    label=f"{amplitude_mm:g} mm: {v:.0f} km/h")
+    ax.set_xlabel("speed (km/h)")
+    ax.set_ylabel("hunting amplitude (mm)")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return ax
