@@ -17,7 +17,7 @@
 # %%
 import matplotlib.pyplot as plt
 import numpy as np
-from IPython.display import display
+from IPython.display import Markdown, display
 
 from ayd_ss import ComfortModel, Vehicle, bending_mode, modal_analysis
 
@@ -35,6 +35,15 @@ bare = Vehicle.from_paper(anti_yaw=False)
 veh
 
 # %% [markdown]
+# `plot_layout` draws the model from the vehicle's own geometry: the carbody with its
+# neutral fibre and output points, the bogies, the primary and secondary suspensions and
+# the four anti-yaw dampers at the angle $\alpha$, with their brackets at depth $h$ below
+# the neutral fibre. Below the whole car, a detail of the front bogie.
+
+# %%
+ax = veh.plot_layout()
+
+# %% [markdown]
 # ### Named inputs, outputs and states
 #
 # `veh.system()` is a `control.StateSpace` whose signals carry names:
@@ -48,7 +57,8 @@ veh
 #   there;
 # * **states**: the seven generalised coordinates $q = [z_c, \theta_c, T_c, z_{b1},
 #   \theta_{b1}, z_{b2}, \theta_{b2}]$, their rates, and one internal state per Maxwell
-#   damper (`ayd_*_e`: the elongation of its dashpot).
+#   damper (`ayd_*_r`: the elongation $r$ of its spring, which carries the force $F = k r$;
+#   the dashpot takes up the rest of the damper's elongation).
 
 # %%
 sys = veh.system()
@@ -134,8 +144,8 @@ for label, h in H.items():
 modal = {"without anti-yaw dampers": modal_analysis(bare),
          "with anti-yaw dampers": modal_analysis(veh)}
 for label, res in modal.items():
-    print(label)
-    display(res)
+    # a Markdown heading, not print(): printed text would be gathered above both tables
+    display(Markdown(f"**{label}**"), res)
 
 # %%
 fig, ax = plt.subplots(figsize=(9, 5.5))

@@ -106,8 +106,9 @@ def plot_layout(vehicle: Vehicle | None = None, ax=None):
         _draw(ax, vehicle, detail=False)
         return ax
     # the whole vehicle to scale is long and flat: a detail of the front bogie beneath it
-    fig, (ax, detail) = plt.subplots(2, 1, figsize=(11, 9), layout="constrained",
-                                     height_ratios=(1.0, 1.7))
+    fig, (ax, detail) = plt.subplots(2, 1, figsize=(11, 9), height_ratios=(1.0, 1.7))
+    # fixed margins: constrained layout gives up on equal-aspect axes with an outside legend
+    fig.subplots_adjust(left=0.07, right=0.8, bottom=0.06, top=0.96, hspace=0.18)
     _draw(ax, vehicle, detail=False)
     _draw(detail, vehicle, detail=True)
     return ax
