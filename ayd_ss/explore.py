@@ -252,9 +252,10 @@ class Explorer:
             t.remove()
         self._labels = [
             px.annotate(f"{name} {m.frequency_hz:.2f} Hz, ζ={m.damping_ratio:.3f}",
-                        (m.eigenvalue.real, m.eigenvalue.imag / (2 * np.pi)), xytext=(5, 3),
-                        textcoords="offset points", fontsize=8)
-            for name, m in modes]
+                        (m.eigenvalue.real, m.eigenvalue.imag / (2 * np.pi)),
+                        xytext=(-6, 4 if i % 2 == 0 else -12),  # neighbours: above, below
+                        textcoords="offset points", fontsize=8, ha="right")
+            for i, (name, m) in enumerate(modes)]
         re_min = min(float(up.real.min()), float(ev.real.min()))
         px.set_xlim(1.15 * re_min, -0.12 * re_min)
         px.set_ylim(0.0, 1.15 * float(up.imag.max()) / (2 * np.pi))

@@ -65,7 +65,8 @@ sys = veh.system()
 print("inputs :", sys.input_labels)
 print("outputs:", sys.output_labels)
 print("states :", sys.state_labels)
-print(f"{sys.nstates} states with the anti-yaw dampers, {bare.system().nstates} without")
+print(f"{sys.nstates} states with the anti-yaw dampers, "
+      f"{bare.system().nstates} without")
 
 # %% [markdown]
 # The same vehicle can be assembled from one python-control subsystem per body and per
@@ -75,7 +76,8 @@ print(f"{sys.nstates} states with the anti-yaw dampers, {bare.system().nstates} 
 # %%
 ic = veh.interconnect()
 print(f"{len(ic.syslist)} subsystems, e.g. {[s.name for s in ic.syslist][:5]}")
-rel = np.abs(np.asarray(ic.A) - np.asarray(sys.A)).max() / np.abs(np.asarray(sys.A)).max()
+A_ic, A_np = np.asarray(ic.A), np.asarray(sys.A)
+rel = np.abs(A_ic - A_np).max() / np.abs(A_np).max()
 print(f"largest difference in A, relative to max |A|: {rel:.1e}")
 
 # %% [markdown]
@@ -246,7 +248,8 @@ print("bending nodes near xi =", np.round(nodes, 2), "m; pivots at +-", p.ac, "m
 
 
 # Each mode's dominant coordinate, and the peak displacement per unit of it (m per unit)
-basis = {"bounce": ("zc", 1.0), "pitch": ("thc", p.Lc / 2), "bending": ("Tc", np.abs(X).max())}
+basis = {"bounce": ("zc", 1.0), "pitch": ("thc", p.Lc / 2),
+         "bending": ("Tc", np.abs(X).max())}
 
 
 def carbody_shape(vehicle, name):

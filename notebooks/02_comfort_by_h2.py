@@ -60,7 +60,8 @@ f = np.logspace(-2, 2, 800)  # Hz
 omega = 2 * np.pi * f
 W_resp = ct.frequency_response(W["eta", "w"], omega)
 fig, ax = plt.subplots(figsize=(7, 4))
-ax.loglog(f, spec.temporal_psd(omega, V), lw=3, alpha=0.5, label=r"ORE B176 $G(\omega)$")
+ax.loglog(f, spec.temporal_psd(omega, V), lw=3, alpha=0.5,
+          label=r"ORE B176 $G(\omega)$")
 ax.loglog(f, np.abs(W_resp.complex) ** 2, "k--", lw=1, label=r"$|W(j\omega)|^2$")
 ax.set_xlabel("frequency (Hz)")
 ax.set_ylabel(r"track PSD $G$ (m$^2$/(rad/s))")
@@ -126,7 +127,8 @@ print("area under the weighted PSD, 0.05-40 Hz (m^2/s^4):",
 A, B, C, D = (np.asarray(m, dtype=float) for m in (chain.A, chain.B, chain.C, chain.D))
 
 # Step 1: the chain must be asymptotically stable, or no stationary variance exists.
-print(f"step 1: max Re(eig A) = {np.linalg.eigvals(A).real.max():.4f} 1/s (< 0: stable)")
+re_max = np.linalg.eigvals(A).real.max()
+print(f"step 1: max Re(eig A) = {re_max:.4f} 1/s (< 0: stable)")
 # Step 2: strictly proper.
 print(f"step 2: max |D| = {np.abs(D).max()}")
 # Step 3: solve the Lyapunov equation (Bartels-Stewart) and symmetrise the round-off.

@@ -184,7 +184,8 @@ fig.tight_layout()
 # %%
 for label, veh in vehicles.items():
     r = evaluate(veh, 300.0)
-    print(f"{label:34s} NMV at 300 km/h: C {r.center:.3f}  B1 {r.front:.3f}  B2 {r.rear:.3f}")
+    print(f"{label:34s} NMV at 300 km/h: "
+          f"C {r.center:.3f}  B1 {r.front:.3f}  B2 {r.rear:.3f}")
 evaluate(vehicles["lossy bushings (own StateSpace)"], 300.0)
 
 # %% [markdown]

@@ -37,10 +37,14 @@ ROOT = Path(__file__).resolve().parents[1]
 BUILD = ROOT / "docs" / "_build"
 SITE = BUILD / "html"
 SHOTS = BUILD / "screenshots"
-# Pages opened in the browser: the index, the equations (MathJax), an executed notebook
-# (embedded figures), the API reference and the generated CLI reference.
-PAGES = ("index.html", "model.html", "notebooks/01_model_tour.html", "api/index.html",
+# Pages opened in the browser: the index, the equations (MathJax), a guide page (math,
+# figures, code), the gallery (thumbnails), executed notebooks (embedded figures, a
+# Markdown table output), the API reference and the generated CLI reference.
+PAGES = ("index.html", "model.html", "guide/lateral.html", "gallery.html",
+         "notebooks/01_model_tour.html", "notebooks/03_paper_study.html", "api/index.html",
          "cli.html")
+# Code blocks must fit the text column at this window width (no sideways scrolling)
+CODE_WIDTH_PX = 1400
 
 
 def _chromium() -> str:
@@ -327,9 +331,22 @@ def test_docs_page_in_browser(browser, site, name):
     assert links, f"{name} has no links"
     if name == "index.html":
         assert any("report-nmv-speed" in src for src, *_ in images)
-    if name == "model.html":  # MathJax ran (from _static, offline) and typeset the equations
+    if name in ("model.html", "guide/lateral.html"):  # MathJax ran, offline, from _static
         n = browser.evaluate("document.querySelectorAll('mjx-container').length")
-        assert n > 20, f"MathJax typeset only {n} formulas on model.html"
+        assert n > (20 if name == "model.html" else 3), f"MathJax typeset only {n} on {name}"
+    if name == "gallery.html":  # a thumbnail per notebook, each one loaded
+        thumbs = [src for src, done, width in images if "gallery-" in src and width > 0]
+        assert len(thumbs) >= 4, thumbs
+    if name == "notebooks/03_paper_study.html":  # the Markdown table output is a table
+        assert browser.evaluate("document.querySelectorAll('.cell_output table').length") >= 1
+    browser.call("Emulation.setDeviceMetricsOverride", width=CODE_WIDTH_PX, height=900,
+                 deviceScaleFactor=1, mobile=False)
+    wide = browser.evaluate(
+        "Array.from(document.querySelectorAll('div.highlight pre'))"
+        ".filter(p => p.scrollWidth > p.clientWidth + 1)"
+        ".map(p => p.textContent.split('\\n').reduce((a, b) => a.length > b.length ? a : b))")
+    browser.call("Emulation.clearDeviceMetricsOverride")
+    assert not wide, f"{name}: code blocks scroll sideways at {CODE_WIDTH_PX} px: {wide[:5]}"
 
 
 def test_every_docs_page_has_working_internal_links(site):
