@@ -35,8 +35,9 @@ def html_table(header: Sequence[str] | None, rows: Iterable[Sequence[object]], *
 
     Examples
     --------
-    >>> html_table(["mode", "f (Hz)"], [["bounce", "0.96"]])  # doctest: +ELLIPSIS
-    '<table style=...><tr><th style=...>mode</th><th style=...>f (Hz)</th></tr>...'
+    >>> html = html_table(["mode", "f (Hz)"], [["bounce", "0.96"]])
+    >>> html.count("<th"), html.count("<td"), "padding" in html
+    (2, 2, True)
     """
     def cell(tag: str, value: object) -> str:
         text = str(value)

@@ -319,7 +319,7 @@ def explore(vehicle=None, *, lateral=None, speed_kmh: float = 300.0, track: str 
     Examples
     --------
     >>> ex = explore()  # doctest: +SKIP
-    >>> ex.speed.value = 200  # the plots, the table and the critical speed update
+    >>> ex.speed.value = 200  # doctest: +SKIP
     """
     from ._units import kmh_to_ms
     from .lateral import LateralParameters
