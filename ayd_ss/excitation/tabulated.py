@@ -512,7 +512,9 @@ def _solve(om, ps, theta0, n, m):
     w = np.gradient(x)
     w = np.sqrt(w / w.sum())
     corner = (x[0] - 5.0, x[-1] + 5.0)
-    damping = (math.log(1e-3), math.log(30.0))
+    # no resonance sharper than the table resolves: between two points it could hold any
+    # variance (half-power width 2 zeta of a relative frequency >= half the point spacing)
+    damping = (math.log(max(1e-3, 0.25 * float(np.median(np.diff(x))))), math.log(30.0))
     lo = [-np.inf] + [corner[0]] * (2 * n - 2)
     hi = [np.inf] + [corner[1]] * (2 * n - 2)
     for _ in range(m):
