@@ -222,3 +222,22 @@ def test_cli_shows_the_fit_error(tmp_path, capsys, command, peak_fit):
     assert fe["variance_error"] <= 0.01 and fe["order"] == peak_fit.fit_error.order
     assert main([command, "--speed", "300", "--track", str(p)]) == 0
     assert "fit error" in capsys.readouterr().out
+
+
+def test_a_sharp_peak_is_fitted_without_spikes_between_the_points():
+    """A resonance sharper than the point spacing could fit every point and hold any variance
+    in between; the fit must instead reproduce the variance the table carries."""
+    from scipy.integrate import simpson
+
+    from ayd_ss import Vehicle
+    from ayd_ss.comfort.model import ComfortModel
+
+    om = np.geomspace(0.005, 10.0, 60)
+    S = track_spectrum("low").spatial_psd(om) * (1 + 5 * np.exp(-(np.log(om / 1.5) / 0.15) ** 2))
+    spec = fit_track_psd(om, S)
+    V = 250 / 3.6
+    assert spec.fit_error_at(V).ok
+    m = ComfortModel(Vehicle())
+    f = np.geomspace(0.02, 400.0, 40_000)
+    direct = simpson(m.psd(f, V, _LogLogTable(om, S), weighted=True)[:, 0] * f, x=np.log(f))
+    assert math.sqrt(m.variances(V, spec)[0][0]) == pytest.approx(math.sqrt(direct), rel=0.01)
