@@ -52,13 +52,14 @@ from .dampers import (
 
 # isort: split
 # -- excitation ------------------------------------------------------------------------------
-from .excitation.catalogue import parse_track, plot_track_spectra
+from .excitation.catalogue import plot_track_spectra
 from .excitation.delays import PadeSettings
 from .excitation.fra import FRASpectrum, fra_spectrum
 from .excitation.measured import measured_spectrum
 from .excitation.profiles import TrackProfile, track_profile
 from .excitation.tabulated import TabulatedSpectrum, fit_track_psd
 from .excitation.track import TRACK_QUALITY, TrackSpectrum, track_spectrum
+from .io.track_files import parse_track
 
 # isort: split
 # -- weighting -------------------------------------------------------------------------------

@@ -79,7 +79,7 @@ class _Extend(_Given):
 def track_arg(text: str):
     """argparse type of every ``--track``: ``low``, ``high``, ``A`` (rad m), ``fra1..fra6``
     or a CSV file (a PSD table or a measured profile), by :func:`ayd_ss.parse_track`."""
-    from ..excitation.catalogue import parse_track
+    from ..io.track_files import parse_track
 
     try:
         track = parse_track(text)

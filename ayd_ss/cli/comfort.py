@@ -42,7 +42,7 @@ def _vehicle(args: argparse.Namespace):
 
 def run(args: argparse.Namespace) -> int:
     from ..comfort.indices import ride_index
-    from ..excitation.catalogue import parse_track
+    from ..io.track_files import parse_track
 
     if args.speed <= 0:
         raise CliError(f"--speed={args.speed:g} is not allowed: expected a speed > 0 km/h")

@@ -1,10 +1,9 @@
-"""Every track input by name: ``parse_track`` for the CLI, and a plot of the spectra.
+"""The built-in track inputs by name, and a plot of their spectra.
 
-``low`` / ``high`` (ORE B176), a number (the ORE B176 coefficient ``A``, rad m),
-``fra1`` ... ``fra6`` (FRA classes, :mod:`ayd_ss.excitation.fra`) or ``FILE.csv``: a PSD
-table (``omega_rad_per_m,psd_m2_per_rad_per_m``, :mod:`ayd_ss.excitation.tabulated`) or a
-measured profile (``distance_m,irregularity_m``, :mod:`ayd_ss.excitation.measured`),
-told apart by the header.
+``low`` / ``high`` (ORE B176), a number (the ORE B176 coefficient ``A``, rad m) and
+``fra1`` ... ``fra6`` (FRA classes, :mod:`ayd_ss.excitation.fra`). A ``--track`` value that
+may also be a file (a PSD table or a measured profile) is read by
+:func:`ayd_ss.io.track_files.parse_track`, which sits with the other user files.
 """
 
 from __future__ import annotations
@@ -13,54 +12,37 @@ import math
 
 import numpy as np
 
-from ..io.track_files import (
-    PROFILE_COLUMNS,
-    PSD_COLUMNS,
-    csv_header,
-    read_profile_csv,
-    read_psd_csv,
-    track_csv_kind,
-)
 from .fra import FRA_AV, FRASpectrum, fra_spectrum
-from .tabulated import TabulatedSpectrum
 from .track import TRACK_QUALITY, track_spectrum
 
-__all__ = ["TRACK_CHOICES", "parse_track", "plot_track_spectra"]
+__all__ = ["TRACK_CHOICES", "BUILTIN_TRACKS", "builtin_track", "plot_track_spectra"]
 
 TRACK_CHOICES = "low|high|A|fra1..fra6|FILE.csv"
 """What ``--track`` accepts (for help texts)."""
 
+BUILTIN_TRACKS = "low, high, a value of A > 0 (rad m), fra1 ... fra6"
+"""The track inputs that need no file."""
 
-def parse_track(text: str) -> str | float | FRASpectrum | TabulatedSpectrum:
-    """Turn a ``--track`` value into a track description.
+
+def builtin_track(text: str) -> str | float | FRASpectrum | None:
+    """A built-in track by name, or ``None`` if ``text`` names none.
 
     Parameters
     ----------
     text : str
-        ``low``, ``high``, a number ``A > 0`` (rad m), ``fra1`` ... ``fra6`` or a path
-        ending in ``.csv``.
+        ``low``, ``high``, a number ``A > 0`` (rad m) or ``fra1`` ... ``fra6``.
 
     Returns
     -------
-    str, float, FRASpectrum or TabulatedSpectrum
-        ``"low"``/``"high"`` and ``A`` are returned as they are (what
-        :func:`ayd_ss.track_spectrum` takes); the others as spectrum objects.
-
-    Raises
-    ------
-    ValueError
-        For anything else, or a CSV with other columns.
-    OSError
-        If the CSV cannot be read.
+    str, float, FRASpectrum or None
+        ``"low"``/``"high"`` and ``A`` as they are (what :func:`ayd_ss.track_spectrum`
+        takes), an FRA class as its spectrum; ``None`` for anything else.
 
     Examples
     --------
-    >>> parse_track("high"), parse_track("2e-7"), parse_track("FRA6").name
+    >>> builtin_track("high"), builtin_track("2e-7"), builtin_track("FRA6").name
     ('high', 2e-07, 'fra6')
     """
-    if not isinstance(text, str):
-        raise ValueError(f"track={text!r} is not allowed: expected a string "
-                         f"({TRACK_CHOICES})")
     t = text.strip()
     if t in TRACK_QUALITY:
         return t
@@ -69,24 +51,14 @@ def parse_track(text: str) -> str | float | FRASpectrum | TabulatedSpectrum:
         k = int(low[3:])
         if k in FRA_AV:
             return fra_spectrum(k)
-    if low.endswith(".csv"):
-        kind = track_csv_kind(t)
-        if kind == "psd":
-            return read_psd_csv(t)
-        if kind == "profile":
-            return read_profile_csv(t)
-        header = csv_header(t)
-        raise ValueError(f"track={text!r} is not allowed: its columns {header} are neither "
-                         f"{','.join(PSD_COLUMNS)} (a PSD table) nor "
-                         f"{','.join(PROFILE_COLUMNS)} (a measured profile)")
+        return None
     try:
         value = float(t)
     except ValueError:
-        value = math.nan
+        return None
     if math.isfinite(value) and value > 0:
         return value
-    raise ValueError(f"track={text!r} is not allowed: expected low, high, a value of A > 0 "
-                     "(rad m), fra1 ... fra6 or FILE.csv")
+    return None
 
 
 def plot_track_spectra(ax=None, tracks=("low", "high", *(f"fra{k}" for k in FRA_AV)),
@@ -98,8 +70,9 @@ def plot_track_spectra(ax=None, tracks=("low", "high", *(f"fra{k}" for k in FRA_
     ax : matplotlib.axes.Axes, optional
         Where to draw (a new figure otherwise).
     tracks : sequence
-        Anything :func:`parse_track` or :func:`ayd_ss.track_spectrum` takes, or spectrum
-        objects with ``spatial_psd``.
+        Built-in track names (:func:`builtin_track`), anything
+        :func:`ayd_ss.track_spectrum` takes, or spectrum objects with ``spatial_psd``
+        (a table or profile read with :func:`ayd_ss.io.track_files.parse_track`).
     Omega : array_like, optional
         Wavenumbers (rad/m); default 0.01-10 rad/m (wavelengths 0.6-600 m).
 
@@ -115,7 +88,11 @@ def plot_track_spectra(ax=None, tracks=("low", "high", *(f"fra{k}" for k in FRA_
     for tr in tracks:
         spec = tr
         if isinstance(tr, str):
-            spec = parse_track(tr)
+            spec = builtin_track(tr)
+            if spec is None:
+                raise ValueError(f"tracks entry {tr!r} is not allowed: expected "
+                                 f"{BUILTIN_TRACKS}, or a spectrum object (read a file "
+                                 "with ayd_ss.io.track_files.parse_track)")
         if not hasattr(spec, "spatial_psd"):
             spec = track_spectrum(spec)
         label = tr if isinstance(tr, str) else (getattr(spec, "name", "") or repr(tr))
@@ -127,3 +104,13 @@ def plot_track_spectra(ax=None, tracks=("low", "high", *(f"fra{k}" for k in FRA_
     ax.legend(fontsize="small")
     ax.grid(True, which="both", alpha=0.3)
     return ax
+
+
+def __getattr__(name: str):
+    # parse_track reads files, so it lives with the other user files in ayd_ss.io;
+    # looked up on first use so that the former import path keeps working.
+    if name == "parse_track":
+        from ..io.track_files import parse_track
+
+        return parse_track
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

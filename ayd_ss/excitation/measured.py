@@ -20,10 +20,9 @@ import math
 
 import numpy as np
 
-from ..io.track_files import PROFILE_COLUMNS, read_profile_csv  # the file format: ayd_ss.io
 from .tabulated import TabulatedSpectrum, fit_track_psd
 
-__all__ = ["PROFILE_COLUMNS", "profile_psd", "measured_spectrum", "read_profile_csv"]
+__all__ = ["profile_psd", "measured_spectrum"]
 
 
 def profile_psd(distance, irregularity, *, nperseg: int | None = None
@@ -109,3 +108,13 @@ def measured_spectrum(distance, irregularity, *, nperseg: int | None = None,
             om_b.append(float(np.exp(np.mean(np.log(Om[sel])))))
             s_b.append(float(np.mean(S[sel])))
     return fit_track_psd(np.array(om_b), np.array(s_b), order=order, name=name)
+
+
+def __getattr__(name: str):
+    # The file format lives with the other user files in ayd_ss.io; looked up on first
+    # use so that the former import path keeps working.
+    if name in ('PROFILE_COLUMNS', 'read_profile_csv'):
+        from ..io import track_files
+
+        return getattr(track_files, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

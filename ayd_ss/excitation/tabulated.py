@@ -74,7 +74,6 @@ import scipy.linalg as sla
 from scipy.optimize import least_squares
 
 from .._validation import positive
-from ..io.track_files import PSD_COLUMNS, read_psd_csv  # the file format lives in ayd_ss.io
 
 __all__ = [
     "BandFitError",
@@ -82,8 +81,6 @@ __all__ = [
     "TabulatedSpectrum",
     "TablePSD",
     "fit_track_psd",
-    "read_psd_csv",
-    "PSD_COLUMNS",
     "FIT_TOLERANCE",
     "COVERAGE_LIMIT",
 ]
@@ -654,3 +651,13 @@ def fit_track_psd(omega, psd, *, order: int | None = None, name: str = "",
     return TabulatedSpectrum(gain=gain, poles=poles, zeros=zeros, omega=table.omega,
                              psd=table.psd, fit_error=fe, name=name, resonances=res,
                              tolerance=float(tolerance))
+
+
+def __getattr__(name: str):
+    # The file format lives with the other user files in ayd_ss.io; looked up on first
+    # use so that the former import path keeps working.
+    if name in ('PSD_COLUMNS', 'read_psd_csv'):
+        from ..io import track_files
+
+        return getattr(track_files, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

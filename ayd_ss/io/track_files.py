@@ -18,7 +18,7 @@ import re
 
 import numpy as np
 
-__all__ = ["PSD_COLUMNS", "PROFILE_COLUMNS", "read_psd_csv", "read_profile_csv",
+__all__ = ["PSD_COLUMNS", "PROFILE_COLUMNS", "parse_track", "read_psd_csv", "read_profile_csv",
            "track_csv_kind", "csv_header", "read_columns"]
 
 PSD_COLUMNS = ("omega_rad_per_m", "psd_m2_per_rad_per_m")
@@ -129,3 +129,56 @@ def read_profile_csv(path, **kwargs):
 
     x, z, _ = read_columns(path, PROFILE_COLUMNS, "profile")
     return measured_spectrum(x, z, name=str(path), **kwargs)
+
+
+def parse_track(text: str):
+    """Turn a ``--track`` value into a track description.
+
+    Parameters
+    ----------
+    text : str
+        ``low``, ``high``, a number ``A > 0`` (rad m), ``fra1`` ... ``fra6``
+        (:func:`ayd_ss.excitation.catalogue.builtin_track`) or a path ending in ``.csv``:
+        a PSD table (``omega_rad_per_m,psd_m2_per_rad_per_m``, :func:`read_psd_csv`) or a
+        measured profile (``distance_m,irregularity_m``, :func:`read_profile_csv`), told
+        apart by the header.
+
+    Returns
+    -------
+    str, float, FRASpectrum or TabulatedSpectrum
+        ``"low"``/``"high"`` and ``A`` are returned as they are (what
+        :func:`ayd_ss.track_spectrum` takes); the others as spectrum objects.
+
+    Raises
+    ------
+    ValueError
+        For anything else, or a CSV with other columns.
+    OSError
+        If the CSV cannot be read.
+
+    Examples
+    --------
+    >>> parse_track("high"), parse_track("2e-7"), parse_track("FRA6").name
+    ('high', 2e-07, 'fra6')
+    """
+    from ..excitation.catalogue import BUILTIN_TRACKS, TRACK_CHOICES, builtin_track
+
+    if not isinstance(text, str):
+        raise ValueError(f"track={text!r} is not allowed: expected a string "
+                         f"({TRACK_CHOICES})")
+    t = text.strip()
+    if t.lower().endswith(".csv"):
+        kind = track_csv_kind(t)
+        if kind == "psd":
+            return read_psd_csv(t)
+        if kind == "profile":
+            return read_profile_csv(t)
+        header = csv_header(t)
+        raise ValueError(f"track={text!r} is not allowed: its columns {header} are neither "
+                         f"{','.join(PSD_COLUMNS)} (a PSD table) nor "
+                         f"{','.join(PROFILE_COLUMNS)} (a measured profile)")
+    spec = builtin_track(t)
+    if spec is None:
+        raise ValueError(f"track={text!r} is not allowed: expected {BUILTIN_TRACKS} or "
+                         "FILE.csv")
+    return spec
