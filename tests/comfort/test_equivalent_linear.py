@@ -96,3 +96,21 @@ def test_blow_off_lowers_the_damping_monotonically():
     c = [linearise(Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, v0)), SPEED)
          .dampers["ayd_front_outer"].c_eq for v0 in (0.05, 0.01, 0.005, 0.002)]
     assert all(a > b for a, b in zip(c, c[1:])) and 5e4 < c[-1] < 5e5
+
+
+def test_each_damper_may_have_its_own_law():
+    """A description in which only the front bogie's dampers are nonlinear (and the rear
+    ones a linear Maxwell): only those are linearised, and with the front law made linear
+    the result is the plain Maxwell vehicle's."""
+    from ayd_ss.dampers.nonlinear_dynamics import with_laws
+
+    base = Vehicle(damper=Maxwell(1e7, 5e5)).description
+    front = {"ayd_front_outer": BlowOffDamper(1e7, 5e5, 5e4, 0.005),
+             "ayd_front_inner": BlowOffDamper(1e7, 5e5, 5e4, 0.005)}
+    lin = linearise(with_laws(base, front), SPEED)
+    assert sorted(lin.dampers) == ["ayd_front_inner", "ayd_front_outer"]
+    assert all(d.c_eq < 5e5 for d in lin.dampers.values())
+    same = {n: BlowOffDamper(1e7, 5e5, 5e5, 0.005) for n in front}
+    res = equivalent_linear_nmv(with_laws(base, same), SPEED)
+    ref = evaluate(Vehicle(damper=Maxwell(1e7, 5e5)), SPEED)
+    assert res["C"].rms == pytest.approx(ref["C"].rms, rel=1e-12)
