@@ -277,7 +277,7 @@ class PiecewiseLinearStepper:
                 if drive is not None:
                     w += drive[:, :, i - i0]
                 xl, b, cx = w[:n], w[n:n + nc], w[n + nc:]
-                if lin0 and np.abs(b).max() < f1:  # every dashpot on its first segment
+                if lin0 and (not nc or np.abs(b).max() < f1):  # all dashpots on segment 0
                     p = np.zeros((nc, R))
                     x = xl
                     Y[:, :, i + 1] = cx

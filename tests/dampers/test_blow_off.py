@@ -144,3 +144,18 @@ def test_fit_flags_suspect_data():
     assert any("does not increase" in w for w in bad.warnings)
     with pytest.raises(ValueError, match=r"velocity\[1\]"):
         fit_blow_off([0.01, -0.02, 0.03, 0.04], [1, 2, 3, 4], k_s=1e7)
+
+
+def test_cli_refuses_bad_laws_with_exit_2(tmp_path, capsys):
+    from ayd_ss.cli import main
+
+    assert main(["nmv", "--speed", "250", "--damper", "bilinear", "--damper-param",
+                 "k_s=1e7", "c1=5e5", "c2=5e4", "v0=-0.01"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "v0=-0.01" in err
+    bad = tmp_path / "t.json"
+    bad.write_text(json.dumps({"model": "damper_table",
+                               "params": {"k_s": 1e7, "v": [0.01, 0.05], "f": [5e3, 4e3]}}))
+    assert main(["nmv", "--speed", "250", "--damper-file", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "non-monotone" in err
