@@ -8,10 +8,10 @@ times:
 cache                                                  what it saves
 =====================================================  =====================================
 ``comfort.model._preset_spectrum`` (8)                 the ``"low"``/``"high"`` spectra
-``comfort.model._wab_modal`` (8)                       ``Wab`` matrices and modal form per
+``comfort.prepared.weighting_modal`` (8)              ``Wab`` matrices and modal form per
                                                        weighting (an eigendecomposition)
 ``comfort.h2._terms`` (16)                             the index pairs of the closed form
-``comfort.h2._filter_terms`` (64)                      the closed form's track-filter and
+``comfort.h2._filter_terms`` (64 MB)                   the closed form's track-filter and
                                                        delay factors per batch of speeds
 ``comfort.plant._distances`` (64)                      wheelset distances per layout
 ``excitation.delays._unit_poles``                      Padé poles per order (``np.roots``)
@@ -35,18 +35,90 @@ cache                                                  what it saves
 =====================================================  =====================================
 
 Sizes are ``lru_cache`` bounds (unbounded where none is given; ``_unit_poles`` has at most
-:data:`~ayd_ss.excitation.delays.MAX_ORDER` entries).
+:data:`~ayd_ss.excitation.delays.MAX_ORDER` entries), except for the caches of speed
+batches, whose entries grow with the number of speeds: these are bounded in bytes
+(:func:`byte_bounded`).
 """
 
 from __future__ import annotations
 
+import functools
 import importlib
+import threading
+from collections import OrderedDict
 
-__all__ = ["clear_caches", "CACHES"]
+import numpy as np
+
+__all__ = ["clear_caches", "CACHES", "byte_bounded"]
+
+
+def _nbytes(x) -> int:
+    if isinstance(x, np.ndarray):
+        return x.nbytes
+    if isinstance(x, (bytes, bytearray)):
+        return len(x)
+    if isinstance(x, (tuple, list)):
+        return sum(_nbytes(y) for y in x)
+    key = getattr(x, "key", None)  # an object hashed by its bytes (e.g. a batch key)
+    return 64 if key is None or key is x else 64 + _nbytes(key)
+
+
+def byte_bounded(max_bytes: int):
+    """An LRU cache of a function of hashable arguments, bounded by the bytes of its keys
+    and values (arrays, bytes and tuples of them) rather than by their number.
+
+    The least recently used entries are dropped until the total is at most ``max_bytes``;
+    a value larger than that is returned but not kept. The wrapped function has
+    ``cache_clear()`` and ``cache_bytes()``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> @byte_bounded(2000)
+    ... def zeros(n):
+    ...     return np.zeros(n)
+    >>> _ = zeros(100), zeros(100), zeros(150)   # 800 + 1200 bytes (and the keys)
+    >>> zeros.cache_bytes() <= 2000
+    True
+    """
+    def wrap(fn):
+        store: OrderedDict = OrderedDict()
+        size = {}
+        lock = threading.Lock()
+
+        @functools.wraps(fn)
+        def cached(*args):
+            with lock:
+                if args in store:
+                    store.move_to_end(args)
+                    return store[args]
+            value = fn(*args)
+            n = _nbytes(args) + _nbytes(value)
+            if n > max_bytes:
+                return value
+            with lock:
+                if args not in store:
+                    store[args] = value
+                    size[args] = n
+                    total = sum(size.values())
+                    while total > max_bytes:
+                        old, _ = store.popitem(last=False)
+                        total -= size.pop(old)
+            return value
+
+        def cache_clear() -> None:
+            with lock:
+                store.clear()
+                size.clear()
+
+        cached.cache_clear = cache_clear
+        cached.cache_bytes = lambda: sum(size.values())
+        return cached
+    return wrap
 
 CACHES = (
     ("ayd_ss.comfort.model", "_preset_spectrum"),
-    ("ayd_ss.comfort.model", "_wab_modal"),
+    ("ayd_ss.comfort.prepared", "weighting_modal"),
     ("ayd_ss.comfort.h2", "_terms"),
     ("ayd_ss.comfort.h2", "_filter_terms"),
     ("ayd_ss.comfort.plant", "_distances"),

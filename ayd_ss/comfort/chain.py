@@ -33,13 +33,13 @@ CHAIN_OUTPUTS = _outputs(["C", "B1", "B2"])
 """Outputs of the reference chain: weighted then unweighted accelerations (m/s^2)."""
 
 
-def chain_matrices(model, speed: float, track, pade: PadeSettings):
+def chain_matrices(prepared, speed: float, track, pade: PadeSettings):
     """Numpy matrices of the Padé comfort chain at ``speed`` (m/s).
 
     Parameters
     ----------
-    model : ComfortModel
-        Supplies the plant (``model.plant``) and the weighting filter (``model.wab``).
+    prepared : PreparedPlant or ComfortModel
+        Supplies the plant (``.plant``) and the weighting filter (``.wab``).
     speed : float
         m/s.
     track : spectrum
@@ -54,7 +54,7 @@ def chain_matrices(model, speed: float, track, pade: PadeSettings):
         Input: unit white noise ``w``. Outputs: weighted then unweighted accelerations.
     states : list of str
     """
-    plant: Plant = model.plant
+    plant: Plant = prepared.plant
     rate = hasattr(track, "rate_shaping_matrices")
     mats = track.rate_shaping_matrices(speed) if rate else track.shaping_matrices(speed)
     At, Bt, Ct, _ = (np.atleast_2d(np.asarray(x, dtype=float)) for x in mats)
@@ -68,7 +68,7 @@ def chain_matrices(model, speed: float, track, pade: PadeSettings):
         Bd, Cd, Dd = Bd[:, :1], Cd[:nw], Dd[:nw, :1]
     else:
         Av, Bv, Ca, Da = plant.A, plant.B, plant.Ca, plant.Da
-    Aw, Bw, Cw, _ = model.wab
+    Aw, Bw, Cw, _ = prepared.wab
     nt, nd, nv, nwb = At.shape[0], Ad.shape[0], Av.shape[0], Aw.shape[0]
     npt = Ca.shape[0]
     N = nt + nd + nv + npt * nwb

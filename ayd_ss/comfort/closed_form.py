@@ -22,10 +22,12 @@ from concurrent.futures import ThreadPoolExecutor
 from functools import lru_cache
 
 import numpy as np
+import scipy.linalg as sla
 
 from ..options import Policy
+from .h2 import shaped_paths
 
-__all__ = ["vehicle_ok", "track_ok", "is_stiff", "stack_variances", "grid_block",
+__all__ = ["modal_form", "vehicle_ok", "track_ok", "is_stiff", "stack_variances", "grid_block",
            "grid_terms", "grid_speed_parts", "closed_form_applies", "track_coefficients",
            "run_blocks"]
 
@@ -77,6 +79,78 @@ def track_ok(poles: np.ndarray, a1: np.ndarray, a2: np.ndarray,
     sep = np.abs(poles[:, None, None, :] + aa[..., None]).min(axis=3) / np.maximum(aa, 1.0)
     return (sep.min(axis=2) >= policy.track_pole_sep) & (
         np.abs(a1 - a2) >= policy.pole_sep * np.maximum(a1, a2))
+
+
+def _inverse(V: np.ndarray) -> np.ndarray | None:
+    """``V^-1`` by LAPACK ``getrf``/``getri`` (half the overhead of ``np.linalg.inv`` at this
+    size), or None if ``V`` is exactly singular."""
+    getrf, getri = sla.lapack.get_lapack_funcs(("getrf", "getri"), (V,))
+    lu, piv, info = getrf(V)
+    if info != 0:
+        return None
+    Vi, info = getri(lu, piv)
+    return Vi if info == 0 else None
+
+
+def modal_form(plant, lam, V, wab_modal, policy: Policy):
+    """Paths ``F_pj(s) = [Wab(s)] (V_z,pj(s) + s V_zd,pj(s))`` as ShapedPaths, or None.
+
+    Parameters
+    ----------
+    plant : Plant
+    lam, V : ndarray
+        Eigenvalues and eigenvectors of ``plant.A``.
+    wab_modal : (mu, rw) or None
+        Poles and residues of the weighting filter.
+    policy : Policy
+        The acceptance thresholds (:func:`ayd_ss.comfort.closed_form.vehicle_ok`).
+
+    Returns
+    -------
+    dict or None
+        ``{"paths": ShapedPaths, "npt": npoints, "poles", "policy"}``; None when the
+        closed form would be inaccurate: an ill-conditioned (nearly defective)
+        eigenvector matrix, a vehicle pole on a ``Wab`` pole, or a direct feed-through
+        of the rate inputs (``s V_zd`` would be improper).
+    """
+    if wab_modal is None:
+        return None
+    mu, rw = wab_modal
+    nw = plant.nw
+    Ca, Da, B = plant.Ca, plant.Da, plant.B
+    if Da[:, nw:].any():
+        return None
+    Vi = _inverse(V)
+    if Vi is None:
+        return None
+    cond = np.abs(V).sum(axis=0).max() * np.abs(Vi).sum(axis=0).max()  # 1-norm
+    if not vehicle_ok(lam[None, :], np.array([cond]), (mu,), policy)[0]:
+        return None
+    ct_ = Ca @ V  # (npt, n)
+    bt = Vi @ B  # (n, 2nw)
+    # vehicle residues rho[p, j, k] and direct terms d[p, j] of V_z + s V_zd
+    rho = ct_[:, None, :] * (bt[:, :nw] + lam[:, None] * bt[:, nw:]).T
+    d = (Ca @ B[:, nw:]) + Da[:, :nw]
+    poles = np.concatenate([lam, mu])
+    mirrored = -poles
+    # V_j and Wab at the poles and at the mirrored poles, in one evaluation each
+    # (matmul: these products are small and of fixed size, below BLAS threading)
+    at = np.concatenate([mu, mirrored])
+    v_at = d[:, :, None] + rho @ (1.0 / (at - lam[:, None]))
+    w_at = rw @ (1.0 / (np.concatenate([lam, mirrored]) - mu[:, None]))
+    n, nm = len(lam), len(mu)
+    v_mu, v_mirror = v_at[:, :, :nm], v_at[:, :, nm:]
+    w_lam, w_mirror = w_at[:n], w_at[n:]
+    # rows 0..npt-1: weighted Wab (V_z + s V_zd); then unweighted (no residue at mu)
+    npt = d.shape[0]
+    res = np.zeros((2 * npt, nw, n + nm), dtype=complex)
+    res[:npt, :, :n] = rho * w_lam
+    res[:npt, :, n:] = v_mu * rw
+    res[npt:, :, :n] = rho
+    direct = np.zeros((2 * npt, nw))
+    direct[npt:] = d
+    paths = shaped_paths(poles, res, direct, np.concatenate([v_mirror * w_mirror, v_mirror]))
+    return {"paths": paths, "npt": npt, "poles": poles[None, :], "policy": policy}
 
 
 def closed_form_applies(spec) -> bool:

@@ -28,8 +28,13 @@ import numpy as np
 import scipy.linalg as sla
 
 from .._validation import check_stable
+from .caches import byte_bounded
 from .robust import delayed_variance_gramian
 from .robust import lyapunov_residual as _check_residual
+
+FILTER_TERMS_BYTES = 64 * 2 ** 20
+"""Bound of the cache of the closed form's per-batch track-filter and delay factors (about
+600 bytes per speed of a batch of the reference vehicle)."""
 
 __all__ = [
     "lyapunov_variance",
@@ -259,10 +264,10 @@ class _Batch:
         return isinstance(other, _Batch) and self.key == other.key
 
 
-@lru_cache(maxsize=64)
+@byte_bounded(FILTER_TERMS_BYTES)
 def _filter_terms(batch: _Batch) -> _FilterTerms:
-    """:class:`_FilterTerms` of a batch (cached: a damper sweep at fixed speeds repeats
-    them)."""
+    """:class:`_FilterTerms` of a batch (cached, bounded in bytes: a damper sweep at fixed
+    speeds repeats them)."""
     g, a1, a2, taus, later, earlier = batch.arrays
     batch.arrays = None  # the key keeps the bytes only
     nb, nj, nterm = batch.key[1:]

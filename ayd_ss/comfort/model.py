@@ -31,9 +31,7 @@ import numpy as np
 
 from .._units import MAX_SPEED_MS, kmh_to_ms, speed_ms
 from .._validation import (
-    NumericalAccuracyWarning,
     UnstableSystemError,
-    check_stable,
     one_of,
     positive,
 )
@@ -42,14 +40,14 @@ from ..excitation.track import TrackSpectrum, track_spectrum
 from ..model.elements import VehicleDescription
 from ..model.vehicle import Vehicle
 from ..options import DEFAULT_POLICY, Policy, get_options
-from ..weighting.filters import WEIGHTINGS, wab_matrices
+from ..weighting.filters import WEIGHTINGS
 from .formulas import Z95 as Z95
 from .formulas import nmv_from_rms as nmv_from_rms
 from .methods import METHODS
-from .methods import exact as _exact
 from .methods.frequency import temporal_psd
 from .methods.frequency import track_response as _track_response
 from .plant import REFERENCE_POINTS, Plant, PointMap, as_plant
+from .prepared import prepare, weighting_modal
 
 __all__ = [
     "Z95",
@@ -241,20 +239,7 @@ def _has_shaping(spectrum) -> bool:
 _spectrum = as_spectrum
 
 
-@lru_cache(maxsize=8)
-def _wab_modal(weighting: str):
-    """The comfort filter and its modal form, shared by every model (read-only arrays)."""
-    Aw, Bw, Cw, Dw = (np.array(x, dtype=float) for x in wab_matrices(weighting))
-    if np.any(Dw != 0):
-        raise ValueError("the comfort weighting must be strictly proper")
-    mu, Vw = np.linalg.eig(Aw)
-    modal = None
-    if np.linalg.cond(Vw) <= 1e8:
-        rw = (Cw @ Vw)[0] * np.linalg.solve(Vw, Bw)[:, 0]  # residues of Wab at mu
-        modal = (mu, rw)
-    for a in (Aw, Bw, Cw, Dw, *(modal or ())):
-        a.flags.writeable = False
-    return (Aw, Bw, Cw, Dw), modal
+_wab_modal = weighting_modal  # the earlier private name, used across the package
 
 
 def _speeds(speeds_m_s) -> np.ndarray:
@@ -296,6 +281,8 @@ class ComfortModel:
     ----------
     plant : Plant
     policy : Policy
+    prepared : PreparedPlant
+        The frozen plant, weighting and modal form the methods are given.
     point_names : list of str
     wab : tuple of ndarray
         ``(A, B, C, D)`` of the weighting filter.
@@ -318,11 +305,16 @@ class ComfortModel:
         self.cond_limit = policy.cond_limit
         self.weighting = one_of("weighting", weighting, WEIGHTINGS)
         self.point_names = list(plant.points)
-        lam, V = np.linalg.eig(plant.A)
-        check_stable(plant.A, "the vehicle", eigenvalues=lam)
-        _warn_if_stiff(lam, policy)
-        self.wab, wab_modal = _wab_modal(weighting)
-        self._modal = _exact.modal_form(plant, lam, V, wab_modal, policy)
+        self.prepared = prepare(plant, self.weighting, policy)
+        self.wab = self.prepared.wab
+
+    @property
+    def modal(self):
+        """The prepared plant's modal form (:attr:`PreparedPlant.modal
+        <ayd_ss.comfort.prepared.PreparedPlant.modal>`)."""
+        return self.prepared.modal
+
+    _modal = modal  # the earlier name
 
     # the plant's parts, by their earlier names
     A = property(lambda self: self.plant.A)
@@ -334,7 +326,7 @@ class ComfortModel:
     @property
     def closed_form(self) -> bool:
         """Whether the exact method's closed form is available (else Gramian + expm)."""
-        return self._modal is not None
+        return self.prepared.closed_form
 
     def track_response(self, omega: np.ndarray, taus: np.ndarray):
         """Acceleration per unit track irregularity, with exact delays.
@@ -346,7 +338,7 @@ class ComfortModel:
         H : ndarray (len(omega), npoints)
         Hw : ndarray (len(omega),)
         """
-        return _track_response(self, omega, taus)
+        return _track_response(self.prepared, omega, taus)
 
     def psd(
         self,
@@ -431,7 +423,7 @@ class ComfortModel:
                 f"track={track!r} is not allowed with method={method!r}: a spectrum without "
                 "shaping_matrices(speed) or rate_shaping_matrices(speed) (a PSD table) works "
                 "only with method='frequency'; fit it first (ayd_ss.fit_track_psd)")
-        vw, vu = entry.function(self, sp, spectrum, pade=pade)
+        vw, vu = entry.function(self.prepared, sp, spectrum, pade=pade)
         if not _physical(vw, vu):
             raise UnstableSystemError(
                 f"method {method!r} gave non-physical variances {vw.tolist()}, {vu.tolist()}")
@@ -499,20 +491,6 @@ def __getattr__(name: str):
                       stacklevel=2)
         return DEFAULT_POLICY.stiff_rate
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def _warn_if_stiff(lam: np.ndarray, policy: Policy) -> None:
-    # Both exact routes (closed form and Gramian + expm) lose about 1e-14 x max|lambda|
-    # relative accuracy when a law relaxes far faster than the vehicle moves: measured
-    # 1.5e-7 at 1e8 rad/s, 1.7e-6 at 1e9 and 8.5e-5 at 1e10 (Maxwell k/c = 1e8 ... 1e10,
-    # against frequency integration and the dashpot limit). Slow poles do no such harm.
-    fastest = float(np.abs(lam).max())
-    if fastest > policy.stiff_rate:
-        warnings.warn(
-            f"the vehicle has an eigenvalue of magnitude {fastest:.2e} rad/s: exact variances "
-            f"are accurate to only about {1e-14 * fastest:.0e} relative; a law this stiff is "
-            "better modelled by its stiff limit (e.g. a Maxwell element with k/c >> 1e6 1/s "
-            "as a dashpot, KelvinVoigt(k=0, c))", NumericalAccuracyWarning, stacklevel=3)
 
 
 def _result(names, vw, vu, speed_kmh, spec, method, weighting) -> NMVResult:

@@ -48,3 +48,20 @@ def test_a_batch_equals_its_speeds_one_at_a_time():
     for i, v in enumerate(speeds):
         w, u = m.variances(v)
         assert max(_rel(bw[i], w), _rel(bu[i], u)) < 1e-13
+
+
+def test_speed_batch_cache_is_bounded_in_bytes():
+    """Distinct 20,000-speed batches (about 12 MB of factors each) do not pile up beyond
+    the cache's byte bound; repeating one batch still hits."""
+    from ayd_ss.comfort import h2
+
+    m = ComfortModel(Vehicle())
+    h2._filter_terms.cache_clear()
+    base = np.linspace(10.0, 160.0, 20_000)
+    for i in range(8):
+        m.variances_batch(base + 1e-3 * i)
+    held = h2._filter_terms.cache_bytes()
+    assert 0 < held <= h2.FILTER_TERMS_BYTES
+    again = m.variances_batch(base + 7e-3)
+    assert h2._filter_terms.cache_bytes() == held  # a hit adds nothing
+    assert np.array_equal(again[0], m.variances_batch(base + 7e-3)[0])

@@ -2,7 +2,7 @@
 
 Every method has the same signature::
 
-    function(model: ComfortModel, speeds: ndarray, spectrum, *, pade=None)
+    function(prepared: PreparedPlant, speeds: ndarray, spectrum, *, pade=None)
         -> (weighted, unweighted)   # each (len(speeds), npoints), m^2/s^4
 
 ``speeds`` in m/s (already checked), ``spectrum`` any object of the track protocol
@@ -38,7 +38,8 @@ class Method:
     description : str
         One line, shown by ``ayd-ss nmv --help``.
     function : callable
-        ``function(model, speeds, spectrum, *, pade=None) -> (weighted, unweighted)``.
+        ``function(prepared, speeds, spectrum, *, pade=None) -> (weighted, unweighted)``
+        with a :class:`~ayd_ss.comfort.prepared.PreparedPlant`.
     """
 
     name: str

@@ -23,15 +23,15 @@ import warnings
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.linalg as sla
 
-from ...options import DEFAULT_POLICY, Policy
+from ...options import DEFAULT_POLICY
 from .. import closed_form as _cf
-from ..h2 import shaped_delayed_variances, shaped_paths
+from ..closed_form import modal_form
+from ..h2 import shaped_delayed_variances
 from ..robust import WeightedChain
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..model import ComfortModel
+    from ..prepared import PreparedPlant
 
 __all__ = ["modal_form", "closed_form_ok", "closed_form_variances", "gramian_variances",
            "exact_variances", "DESCRIPTION"]
@@ -50,78 +50,6 @@ def __getattr__(name: str):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _inverse(V: np.ndarray) -> np.ndarray | None:
-    """``V^-1`` by LAPACK ``getrf``/``getri`` (half the overhead of ``np.linalg.inv`` at this
-    size), or None if ``V`` is exactly singular."""
-    getrf, getri = sla.lapack.get_lapack_funcs(("getrf", "getri"), (V,))
-    lu, piv, info = getrf(V)
-    if info != 0:
-        return None
-    Vi, info = getri(lu, piv)
-    return Vi if info == 0 else None
-
-
-def modal_form(plant, lam, V, wab_modal, policy: Policy):
-    """Paths ``F_pj(s) = [Wab(s)] (V_z,pj(s) + s V_zd,pj(s))`` as ShapedPaths, or None.
-
-    Parameters
-    ----------
-    plant : Plant
-    lam, V : ndarray
-        Eigenvalues and eigenvectors of ``plant.A``.
-    wab_modal : (mu, rw) or None
-        Poles and residues of the weighting filter.
-    policy : Policy
-        The acceptance thresholds (:func:`ayd_ss.comfort.closed_form.vehicle_ok`).
-
-    Returns
-    -------
-    dict or None
-        ``{"paths": ShapedPaths, "npt": npoints, "poles", "policy"}``; None when the
-        closed form would be inaccurate: an ill-conditioned (nearly defective)
-        eigenvector matrix, a vehicle pole on a ``Wab`` pole, or a direct feed-through
-        of the rate inputs (``s V_zd`` would be improper).
-    """
-    if wab_modal is None:
-        return None
-    mu, rw = wab_modal
-    nw = plant.nw
-    Ca, Da, B = plant.Ca, plant.Da, plant.B
-    if Da[:, nw:].any():
-        return None
-    Vi = _inverse(V)
-    if Vi is None:
-        return None
-    cond = np.abs(V).sum(axis=0).max() * np.abs(Vi).sum(axis=0).max()  # 1-norm
-    if not _cf.vehicle_ok(lam[None, :], np.array([cond]), (mu,), policy)[0]:
-        return None
-    ct_ = Ca @ V  # (npt, n)
-    bt = Vi @ B  # (n, 2nw)
-    # vehicle residues rho[p, j, k] and direct terms d[p, j] of V_z + s V_zd
-    rho = ct_[:, None, :] * (bt[:, :nw] + lam[:, None] * bt[:, nw:]).T
-    d = (Ca @ B[:, nw:]) + Da[:, :nw]
-    poles = np.concatenate([lam, mu])
-    mirrored = -poles
-    # V_j and Wab at the poles and at the mirrored poles, in one evaluation each
-    # (matmul: these products are small and of fixed size, below BLAS threading)
-    at = np.concatenate([mu, mirrored])
-    v_at = d[:, :, None] + rho @ (1.0 / (at - lam[:, None]))
-    w_at = rw @ (1.0 / (np.concatenate([lam, mirrored]) - mu[:, None]))
-    n, nm = len(lam), len(mu)
-    v_mu, v_mirror = v_at[:, :, :nm], v_at[:, :, nm:]
-    w_lam, w_mirror = w_at[:n], w_at[n:]
-    # rows 0..npt-1: weighted Wab (V_z + s V_zd); then unweighted (no residue at mu)
-    npt = d.shape[0]
-    res = np.zeros((2 * npt, nw, n + nm), dtype=complex)
-    res[:npt, :, :n] = rho * w_lam
-    res[:npt, :, n:] = v_mu * rw
-    res[npt:, :, :n] = rho
-    direct = np.zeros((2 * npt, nw))
-    direct[npt:] = d
-    paths = shaped_paths(poles, res, direct, np.concatenate([v_mirror * w_mirror, v_mirror]))
-    return {"paths": paths, "npt": npt, "poles": poles[None, :], "policy": policy}
-
-
 def _modal_ok(modal, a1, a2) -> np.ndarray:
     """Per speed: the track-filter poles are far enough from the paths' poles and from
     each other (:func:`ayd_ss.comfort.closed_form.track_ok`, the model's policy)."""
@@ -130,13 +58,13 @@ def _modal_ok(modal, a1, a2) -> np.ndarray:
     return _cf.track_ok(modal["poles"], a1, a2, modal["policy"])[0]
 
 
-def closed_form_ok(model: ComfortModel, a1, a2) -> np.ndarray:
+def closed_form_ok(prepared: PreparedPlant, a1, a2) -> np.ndarray:
     """Per speed, whether the closed form accepts the track-filter poles ``-a1, -a2``
     (all False when the model has no modal form)."""
     a1, a2 = np.atleast_1d(a1), np.atleast_1d(a2)
-    if model._modal is None:
+    if prepared.modal is None:
         return np.zeros(a1.shape, bool)
-    return _modal_ok(model._modal, a1, a2)
+    return _modal_ok(prepared.modal, a1, a2)
 
 
 def _closed_batch(modal, g, a1, a2, taus):
@@ -150,12 +78,12 @@ def _closed_form_usable(spectrum) -> bool:
             and not hasattr(spectrum, "rate_shaping_matrices"))
 
 
-def closed_form_variances(model: ComfortModel, speed: float, spectrum, taus):
+def closed_form_variances(prepared: PreparedPlant, speed: float, spectrum, taus):
     """The closed form at one speed and any delays, or None where it would be inaccurate.
 
     Parameters
     ----------
-    model : ComfortModel
+    prepared : PreparedPlant
     speed : float
         m/s.
     spectrum : track spectrum with ``shaping_coefficients(speed)``
@@ -168,7 +96,7 @@ def closed_form_variances(model: ComfortModel, speed: float, spectrum, taus):
         Weighted and unweighted variances per point; None if the modal form was refused,
         the spectrum has no second-order coefficients, or its poles come too close.
     """
-    modal = model._modal
+    modal = prepared.modal
     if modal is None or not _closed_form_usable(spectrum):
         return None
     g, a1, a2 = spectrum.shaping_coefficients(speed)
@@ -205,13 +133,13 @@ def _shaping(spectrum, speed: float, form: str):
     return form, As, Bs, Cs
 
 
-def gramian_variances(model: ComfortModel, speed: float, spectrum, taus, *,
+def gramian_variances(prepared: PreparedPlant, speed: float, spectrum, taus, *,
                       form: str = "auto"):
     """The robust exact route: per point, Lyapunov + ``expm`` on the delay-free chain.
 
     Parameters
     ----------
-    model : ComfortModel
+    prepared : PreparedPlant
     speed : float
         m/s.
     spectrum : track spectrum
@@ -228,26 +156,26 @@ def gramian_variances(model: ComfortModel, speed: float, spectrum, taus, *,
     (ndarray, ndarray)
         Weighted and unweighted variances per point.
     """
-    plant = model.plant
+    plant = prepared.plant
     form, Ws, Wb_, Wc = _shaping(spectrum, speed, form)
     if form == "rate":
         r = plant.rate_form()
         Av, Bin, Ca, Din = r.A, r.B, r.C, r.D
     else:
         Av, Bin, Ca, Din = plant.A, plant.B, plant.Ca, plant.Da
-    Aw, Bw, Cw, _ = model.wab
+    Aw, Bw, Cw, _ = prepared.wab
     ch = WeightedChain(Av, Bin, Ca, Din, (Ws, Wb_, Wc), (Aw, Bw, Cw), taus)
     points = range(Ca.shape[0])
     return (np.array([ch.weighted(p) for p in points]),
             np.array([ch.unweighted(p) for p in points]))
 
 
-def exact_variances(model: ComfortModel, speeds: np.ndarray, spectrum, *, pade=None):
+def exact_variances(prepared: PreparedPlant, speeds: np.ndarray, spectrum, *, pade=None):
     """Exact-delay variances for a batch of speeds (the registered ``"exact"`` method).
 
     Parameters
     ----------
-    model : ComfortModel
+    prepared : PreparedPlant
     speeds : ndarray (b,)
         m/s, checked by the caller.
     spectrum : track spectrum (see :mod:`ayd_ss.excitation.track`)
@@ -259,10 +187,10 @@ def exact_variances(model: ComfortModel, speeds: np.ndarray, spectrum, *, pade=N
         Weighted and unweighted variances, each ``(b, npoints)``; the caller
         (:meth:`ComfortModel.variances_batch`) refuses non-physical values.
     """
-    plant = model.plant
+    plant = prepared.plant
     sp = speeds
     taus = plant.distances[None, :] / sp[:, None]
-    modal = model._modal
+    modal = prepared.modal
     if modal is not None and _closed_form_usable(spectrum):
         coef = np.array([spectrum.shaping_coefficients(v) for v in sp]).reshape(-1, 3)
         g, a1, a2 = coef[:, 0], coef[:, 1], coef[:, 2]
@@ -278,5 +206,5 @@ def exact_variances(model: ComfortModel, speeds: np.ndarray, spectrum, *, pade=N
         if np.any(ok):
             vw[ok], vu[ok] = _closed_batch(modal, g[ok], a1[ok], a2[ok], taus[ok])
         for i in np.flatnonzero(~ok):  # rare: the robust path, one speed at a time
-            vw[i], vu[i] = gramian_variances(model, float(sp[i]), spectrum, taus[i])
+            vw[i], vu[i] = gramian_variances(prepared, float(sp[i]), spectrum, taus[i])
     return vw, vu

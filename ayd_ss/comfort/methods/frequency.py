@@ -18,7 +18,7 @@ import numpy as np
 from ..._validation import ConvergenceError
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..model import ComfortModel
+    from ..prepared import PreparedPlant
 
 __all__ = ["track_response", "integrate_variances", "frequency_variances",
            "frequency_method", "DESCRIPTION"]
@@ -26,12 +26,12 @@ __all__ = ["track_response", "integrate_variances", "frequency_variances",
 DESCRIPTION = "frequency integration of G(omega)|H(j omega)|^2 with exact e^{-j omega tau}"
 
 
-def track_response(model: ComfortModel, omega, taus):
+def track_response(prepared: PreparedPlant, omega, taus):
     """Acceleration per unit track irregularity, with exact delays.
 
     Parameters
     ----------
-    model : ComfortModel
+    prepared : PreparedPlant
     omega : ndarray
         rad/s.
     taus : ndarray (nw,)
@@ -45,7 +45,7 @@ def track_response(model: ComfortModel, omega, taus):
     Hw : ndarray (len(omega),)
         The comfort weighting ``Wab(j omega)``.
     """
-    plant = model.plant
+    plant = prepared.plant
     omega = np.asarray(omega, dtype=float)
     s = 1j * omega
     A, B = plant.A, plant.B
@@ -57,7 +57,7 @@ def track_response(model: ComfortModel, omega, taus):
     # per wheelset: z_j = e^{-s tau_j} eta, zdot_j = s e^{-s tau_j} eta
     delay = np.exp(-s[:, None] * np.asarray(taus, dtype=float)[None, :])  # (f, nw)
     Hsum = np.einsum("fpj,fj->fp", Hv[:, :, :nw] + s[:, None, None] * Hv[:, :, nw:], delay)
-    Aw, Bw, Cw, _ = model.wab
+    Aw, Bw, Cw, _ = prepared.wab
     m = Aw.shape[0]
     Xw = np.linalg.solve(s[:, None, None] * np.eye(m)[None] - Aw[None],
                          np.broadcast_to(Bw, (len(s),) + Bw.shape))
@@ -70,7 +70,7 @@ def temporal_psd(spectrum, omega, speed: float) -> np.ndarray:
     return np.asarray(spectrum.spatial_psd(np.asarray(omega) / speed), dtype=float) / speed
 
 
-def integrate_variances(model: ComfortModel, edges, speed: float, spectrum, taus):
+def integrate_variances(prepared: PreparedPlant, edges, speed: float, spectrum, taus):
     """Weighted then unweighted variances by 8-point Gauss-Legendre panels on ``edges``.
 
     Returns
@@ -81,7 +81,7 @@ def integrate_variances(model: ComfortModel, edges, speed: float, spectrum, taus
     a, b = edges[:-1, None], edges[1:, None]
     omega = ((b - a) / 2 * x[None, :] + (b + a) / 2).ravel()
     weights = ((b - a) / 2 * wgt[None, :]).ravel()
-    Hsum, Hw = track_response(model, omega, taus)
+    Hsum, Hw = track_response(prepared, omega, taus)
     G = temporal_psd(spectrum, omega, speed)
     integrand_u = G[:, None] * np.abs(Hsum) ** 2
     integrand_w = integrand_u * (np.abs(Hw) ** 2)[:, None]
@@ -90,7 +90,7 @@ def integrate_variances(model: ComfortModel, edges, speed: float, spectrum, taus
     return np.concatenate([vw, vu])
 
 
-def frequency_variances(model: ComfortModel, speed: float, spectrum, taus, *,
+def frequency_variances(prepared: PreparedPlant, speed: float, spectrum, taus, *,
                         rtol: float = 1e-10, max_points: int = 600_000):
     """Variances at one speed by refined frequency integration.
 
@@ -105,25 +105,34 @@ def frequency_variances(model: ComfortModel, speed: float, spectrum, taus, *,
         If the grid needed exceeds ``max_points`` (a very lightly damped response).
     """
     taus = np.asarray(taus, dtype=float)
-    lam = np.linalg.eigvals(model.plant.A)
-    mu = np.linalg.eigvals(model.wab[0])
+    lam = np.linalg.eigvals(prepared.plant.A)
+    mu = np.linalg.eigvals(prepared.wab[0])
     poles = np.concatenate([lam, mu])
     # Panel width resolves the narrowest resonance and the fastest delay oscillation.
     width = max(np.min(np.abs(poles.real)), 1e-3)
     h = min(width, 1.0 / max(float(np.max(taus)), 1e-9), 2.0)
     w_uniform = 2 * np.pi * 60.0
+    tail = w_uniform * 1.02 ** np.arange(1, 260)[1:]
+    graded = None
+    if (int(math.ceil(w_uniform / h)) + len(tail)) * 8 > max_points:
+        # a pole so slow that one panel width everywhere is too fine: panels of the
+        # other scales, refined geometrically around each slow pole only
+        graded = _graded_edges(poles, min(1.0 / max(float(np.max(taus)), 1e-9), 2.0),
+                               w_uniform)
     prev, rel = None, math.inf
     for level in range(6):
-        hh = h / 2**level
-        npan = int(math.ceil(w_uniform / hh))
-        edges = np.concatenate([np.linspace(0.0, w_uniform, npan + 1),
-                                w_uniform * 1.02 ** np.arange(1, 260)[1:]])
+        if graded is None:
+            hh = h / 2**level
+            npan = int(math.ceil(w_uniform / hh))
+            edges = np.concatenate([np.linspace(0.0, w_uniform, npan + 1), tail])
+        else:
+            edges = np.concatenate([_split(graded, 2**level), tail])
         if (len(edges) - 1) * 8 > max_points:
             raise ConvergenceError(
                 f"frequency method did not converge within {max_points} points "
                 f"(last relative change {rel:.2e} > {rtol:g}): the response is too lightly "
                 "damped for integration on a grid; use method='exact'")
-        val = integrate_variances(model, edges, speed, spectrum, taus)
+        val = integrate_variances(prepared, edges, speed, spectrum, taus)
         if prev is not None:
             rel = float(np.max(np.abs(val - prev) / np.maximum(np.abs(val), 1e-300)))
             if rel < rtol:
@@ -134,8 +143,37 @@ def frequency_variances(model: ComfortModel, speed: float, spectrum, taus, *,
         f"{level + 1} refinements)")
 
 
-def frequency_method(model: ComfortModel, speeds: np.ndarray, spectrum, *, pade=None):
+def _graded_edges(poles: np.ndarray, h_max: float, w_end: float) -> np.ndarray:
+    """Panel edges on ``[0, w_end]``: width at most ``h_max`` and at most the damping
+    ``|Re p|`` of every pole resolved in the grid, refined geometrically (factor 2) toward
+    the peak ``|Im p|`` of each pole slower than that (its response varies on the scale
+    ``|Re p|`` near the peak only)."""
+    sig = np.abs(poles.real)
+    fast = sig[sig >= 1e-2]
+    h = min(h_max, float(fast.min()) if fast.size else h_max)
+    parts = [np.linspace(0.0, w_end, int(math.ceil(w_end / h)) + 1)]
+    for p, sg in zip(poles, sig):
+        if sg >= h:
+            continue
+        w0 = abs(float(p.imag))
+        steps = sg * 2.0 ** np.arange(-2, max(1, int(math.ceil(math.log2(h / sg)))) + 1)
+        ring = np.concatenate([w0 - steps[::-1], [w0], w0 + steps])
+        parts.append(ring[(ring > 0.0) & (ring < w_end)])
+    edges = np.unique(np.concatenate(parts))
+    return edges
+
+
+def _split(edges: np.ndarray, n: int) -> np.ndarray:
+    """Each panel of ``edges`` cut into ``n`` equal panels."""
+    if n == 1:
+        return edges
+    t = np.arange(n) / n
+    inner = edges[:-1, None] + np.diff(edges)[:, None] * t[None, :]
+    return np.concatenate([inner.ravel(), edges[-1:]])
+
+
+def frequency_method(prepared: PreparedPlant, speeds: np.ndarray, spectrum, *, pade=None):
     """The registered ``"frequency"`` method: :func:`frequency_variances` per speed."""
-    out = [frequency_variances(model, float(v), spectrum, model.plant.delays(float(v)))
+    out = [frequency_variances(prepared, float(v), spectrum, prepared.plant.delays(float(v)))
            for v in speeds]
     return np.array([o[0] for o in out]), np.array([o[1] for o in out])

@@ -15,26 +15,26 @@ from ...excitation.delays import PadeSettings
 from ..h2 import lyapunov_variance
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..model import ComfortModel
+    from ..prepared import PreparedPlant
 
 __all__ = ["pade_variances", "pade_method", "DESCRIPTION"]
 
 DESCRIPTION = "H2 norm (one Lyapunov equation) of the chain with Padé wheelset delays"
 
 
-def pade_variances(model: ComfortModel, speed: float, spectrum,
+def pade_variances(prepared: PreparedPlant, speed: float, spectrum,
                    pade: PadeSettings | None = None):
     """Weighted and unweighted variances per point at one speed (m/s)."""
     from ..chain import chain_matrices
 
-    A, B, C, D, _ = chain_matrices(model, speed, spectrum, pade or PadeSettings())
+    A, B, C, D, _ = chain_matrices(prepared, speed, spectrum, pade or PadeSettings())
     var = lyapunov_variance(A, B, C, D, what="the Padé comfort chain")
-    npt = model.plant.Ca.shape[0]
+    npt = prepared.plant.Ca.shape[0]
     return var[:npt], var[npt:2 * npt]
 
 
-def pade_method(model: ComfortModel, speeds: np.ndarray, spectrum, *,
+def pade_method(prepared: PreparedPlant, speeds: np.ndarray, spectrum, *,
                 pade: PadeSettings | None = None):
     """The registered ``"pade"`` method: :func:`pade_variances` per speed."""
-    out = [pade_variances(model, float(v), spectrum, pade) for v in speeds]
+    out = [pade_variances(prepared, float(v), spectrum, pade) for v in speeds]
     return np.array([o[0] for o in out]), np.array([o[1] for o in out])
