@@ -13,6 +13,8 @@ cache                                                  what it saves
 ``comfort.h2._terms`` (16)                             the index pairs of the closed form
 ``comfort.h2._filter_terms`` (64 MB)                   the closed form's track-filter and
                                                        delay factors per batch of speeds
+``comfort.methods.exact._track_filter`` (8 MB)         the track-filter poles per batch of
+                                                       speeds (the closed form's pole check)
 ``comfort.plant._distances`` (64)                      wheelset distances per layout
 ``excitation.delays._unit_poles``                      Padé poles per order (``np.roots``)
 ``model.vehicle._table2`` (1)                          validating Table 2
@@ -63,6 +65,9 @@ def _nbytes(x) -> int:
     return 64 if key is None or key is x else 64 + _nbytes(key)
 
 
+_MISSING = object()
+
+
 def byte_bounded(max_bytes: int):
     """An LRU cache of a function of hashable arguments, bounded by the bytes of its keys
     and values (arrays, bytes and tuples of them) rather than by their number.
@@ -89,9 +94,10 @@ def byte_bounded(max_bytes: int):
         @functools.wraps(fn)
         def cached(*args):
             with lock:
-                if args in store:
+                value = store.get(args, _MISSING)
+                if value is not _MISSING:
                     store.move_to_end(args)
-                    return store[args]
+                    return value
             value = fn(*args)
             n = _nbytes(args) + _nbytes(value)
             if n > max_bytes:
@@ -121,6 +127,7 @@ CACHES = (
     ("ayd_ss.comfort.prepared", "weighting_modal"),
     ("ayd_ss.comfort.h2", "_terms"),
     ("ayd_ss.comfort.h2", "_filter_terms"),
+    ("ayd_ss.comfort.methods.exact", "_track_filter"),
     ("ayd_ss.comfort.plant", "_distances"),
     ("ayd_ss.excitation.delays", "_unit_poles"),
     ("ayd_ss.model.vehicle", "_table2"),

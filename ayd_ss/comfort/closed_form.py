@@ -27,7 +27,8 @@ import scipy.linalg as sla
 from ..options import Policy
 from .h2 import shaped_paths
 
-__all__ = ["modal_form", "vehicle_ok", "track_ok", "is_stiff", "stack_variances", "grid_block",
+__all__ = ["modal_form", "vehicle_ok", "track_ok", "track_filter", "is_stiff",
+           "stack_variances", "grid_block",
            "grid_terms", "grid_speed_parts", "closed_form_applies", "track_coefficients",
            "run_blocks"]
 
@@ -50,15 +51,25 @@ def vehicle_ok(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy) -> np.nda
     -------
     ndarray of bool (b,)
     """
-    ok = np.all(lam.real < 0, axis=1) & (cond <= policy.cond_limit)  # also refuses nan
+    # ufunc methods, not np.all/np.stack: these run once per call of nmv (a few microseconds)
+    ok = (lam.real.max(axis=1) < 0) & (cond <= policy.cond_limit)  # also refuses nan
     for mu in mus:
-        sep = np.abs(lam[:, :, None] - mu).min(axis=1) / np.maximum(np.abs(mu), 1.0)
-        ok &= sep.min(axis=1) >= policy.pole_sep
+        sep = (np.abs(lam[:, :, None] - mu) / np.maximum(np.abs(mu), 1.0)).min(axis=(1, 2))
+        ok &= sep >= policy.pole_sep
     return ok
 
 
-def track_ok(poles: np.ndarray, a1: np.ndarray, a2: np.ndarray,
-             policy: Policy) -> np.ndarray:
+def track_filter(a1: np.ndarray, a2: np.ndarray, policy: Policy):
+    """The track filter's side of :func:`track_ok` (no path poles): ``[a1, a2]`` as
+    (b, s, 2, 1), their scale ``max(a, 1)`` (b, s, 2) and whether the two poles are apart
+    (b, s). Speed batches that recur (a damper sweep at fixed speeds) may keep it."""
+    aa = np.stack([a1, a2], axis=-1)
+    return aa[..., None], np.maximum(aa, 1.0), (
+        np.abs(a1 - a2) >= policy.pole_sep * np.maximum(a1, a2))
+
+
+def track_ok(poles: np.ndarray, a1: np.ndarray, a2: np.ndarray, policy: Policy,
+             filt=None) -> np.ndarray:
     """Per configuration and speed: the track filter's poles ``-a1, -a2`` are far enough
     from the paths' poles and from each other.
 
@@ -70,15 +81,16 @@ def track_ok(poles: np.ndarray, a1: np.ndarray, a2: np.ndarray,
     a1, a2 : ndarray (b, s) or (1, s)
         Track filter coefficients (> 0) per configuration (or shared) and speed.
     policy : Policy
+    filt : tuple, optional
+        :func:`track_filter` of ``a1, a2, policy``, if the caller holds it.
 
     Returns
     -------
     ndarray of bool (b, s)
     """
-    aa = np.stack([a1, a2], axis=-1)  # (b, s, 2)
-    sep = np.abs(poles[:, None, None, :] + aa[..., None]).min(axis=3) / np.maximum(aa, 1.0)
-    return (sep.min(axis=2) >= policy.track_pole_sep) & (
-        np.abs(a1 - a2) >= policy.pole_sep * np.maximum(a1, a2))
+    aa, scale, apart = track_filter(a1, a2, policy) if filt is None else filt
+    sep = (np.abs(poles[:, None, None, :] + aa).min(axis=3) / scale).min(axis=2)
+    return (sep >= policy.track_pole_sep) & apart
 
 
 def _inverse(V: np.ndarray) -> np.ndarray | None:

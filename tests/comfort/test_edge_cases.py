@@ -12,7 +12,6 @@ import pytest
 
 from ayd_ss import (
     ComfortModel,
-    ConvergenceError,
     KelvinVoigt,
     Maxwell,
     PadeSettings,
@@ -117,10 +116,11 @@ def lightly_damped(eps: float) -> Vehicle:
     return Vehicle(VehicleParameters(cm=0.0, c_secondary_bogie=eps, c_primary_bogie=eps), None)
 
 
-def test_frequency_method_refuses_a_lightly_damped_vehicle():
+def test_frequency_method_resolves_a_lightly_damped_vehicle():
+    # the graded grid resolves the slow, lightly damped poles: frequency integration
+    # agrees with the exact closed form (an independent route)
     model = ComfortModel(lightly_damped(1.0))
-    with pytest.raises(ConvergenceError, match="did not converge.*use method='exact'"):
-        model.variances(300 / 3.6, method="frequency")
+    assert rel(both(model, 300.0, method="frequency"), both(model, 300.0)) < 1e-8
 
 
 def test_exact_method_on_a_lightly_damped_vehicle():

@@ -22,7 +22,7 @@ def spy(monkeypatch):
         real = getattr(closed_form, name)
 
         def wrapped(*args, _real=real, _name=name):
-            calls.append((_name, args[-1]))
+            calls.append((_name, next(a for a in args if isinstance(a, Policy))))
             return _real(*args)
 
         monkeypatch.setattr(closed_form, name, wrapped)

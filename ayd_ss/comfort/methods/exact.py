@@ -26,6 +26,7 @@ import numpy as np
 
 from ...options import DEFAULT_POLICY
 from .. import closed_form as _cf
+from ..caches import byte_bounded
 from ..closed_form import modal_form
 from ..h2 import shaped_delayed_variances
 from ..robust import WeightedChain
@@ -55,7 +56,22 @@ def _modal_ok(modal, a1, a2) -> np.ndarray:
     each other (:func:`ayd_ss.comfort.closed_form.track_ok`, the model's policy)."""
     a1 = np.asarray(a1, dtype=float).reshape(1, -1)
     a2 = np.asarray(a2, dtype=float).reshape(1, -1)
-    return _cf.track_ok(modal["poles"], a1, a2, modal["policy"])[0]
+    policy = modal["policy"]
+    filt = _track_filter(a1.tobytes() + a2.tobytes(), a1.shape[1], policy)
+    return _cf.track_ok(modal["poles"], a1, a2, policy, filt)[0]
+
+
+@byte_bounded(8 * 2 ** 20)
+def _track_filter(key: bytes, ns: int, policy):
+    """:func:`~ayd_ss.comfort.closed_form.track_filter` of the speeds' coefficients
+    ``a1, a2`` concatenated in ``key`` (cached: a damper sweep repeats its speeds;
+    read-only)."""
+    a1 = np.frombuffer(key, float, ns, 0).reshape(1, -1)
+    a2 = np.frombuffer(key, float, ns, 8 * ns).reshape(1, -1)
+    out = _cf.track_filter(a1, a2, policy)
+    for x in out:
+        x.flags.writeable = False
+    return out
 
 
 def closed_form_ok(prepared: PreparedPlant, a1, a2) -> np.ndarray:
