@@ -149,7 +149,6 @@ from ._validation import ConvergenceError, NumericalAccuracyWarning, UnstableSys
 from .dampers import PassivityWarning, StiffLawError
 
 __all__ = [
-    "__version__",
     # model
     "Vehicle", "VehicleParameters", "Carbody", "BendingMode", "bending_mode", "Point",
     "VehicleDescription", "Coordinate", "Element", "OutputPoint", "ModalResult",

@@ -63,9 +63,9 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 # The slow tier, measured (`pytest --durations`): whole files that are slow as a whole
 # (subprocess and signal tests, reports sharing an expensive fixture, notebooks, the built
-# site), and test functions of several seconds each (every parameter of them). Kept here,
-# in one list, rather than as decorators spread over the files; a test marked
-# ``@pytest.mark.slow`` in its own file is slow too.
+# site), and test functions of several seconds each (every parameter of them, or the one
+# named with its parameter). Kept here in one list rather than as decorators spread over
+# the files; a test marked ``@pytest.mark.slow`` in its own file is slow too.
 SLOW_FILES = frozenset({
     "tests/test_browser.py",
     "tests/test_notebooks.py",
@@ -75,7 +75,8 @@ SLOW_FILES = frozenset({
     "tests/studies/test_sweep_resume.py",
 })
 SLOW_TESTS = {
-    "tests/test_docs.py": {"test_code_block_runs"},
+    "tests/test_docs.py": {"test_code_block_runs",
+                           "test_docstring_examples[ayd_ss.lateral.plots]"},
     "tests/cli/test_cli_bad_input.py": {"test_no_traceback_reaches_a_real_terminal",
                                         "test_interrupted_sweep_leaves_no_corrupt_output"},
     "tests/cli/test_cli_comfort_signal.py": {
@@ -142,7 +143,8 @@ def pytest_collection_modifyitems(config, items):
         except ValueError:  # a test outside the repository
             continue
         name = getattr(item, "originalname", None) or item.name
-        if path in SLOW_FILES or name in SLOW_TESTS.get(path, ()):
+        slow = SLOW_TESTS.get(path, ())
+        if path in SLOW_FILES or name in slow or item.name in slow:
             item.add_marker(pytest.mark.slow)
 
 

@@ -16,7 +16,7 @@ import pytest
 import ayd_ss
 from ayd_ss import _DEPRECATED
 
-PUBLIC = [n for n in ayd_ss.__all__ if n != "__version__"]
+PUBLIC = list(ayd_ss.__all__)
 
 
 def test_all_has_no_duplicates_and_names_exist():
@@ -29,13 +29,14 @@ def test_star_import_gives_exactly_all():
     ns: dict = {}
     exec("from ayd_ss import *", ns)
     assert set(ns) - {"__builtins__"} == set(ayd_ss.__all__)
+    assert isinstance(ayd_ss.__version__, str)
 
 
 def test_no_public_name_outside_all():
     # every public attribute is either listed or a subpackage
     extra = [n for n, v in vars(ayd_ss).items() if not n.startswith("_")
              and n not in ayd_ss.__all__ and not isinstance(v, types.ModuleType)
-             and n not in ("annotations", "importlib", "warnings")]
+             and n not in ("annotations", "importlib", "warnings")]  # __init__'s own imports
     assert not extra
 
 
@@ -81,7 +82,8 @@ def test_every_public_name_is_documented(name):
 @pytest.mark.parametrize("name", sorted(_DEPRECATED))
 def test_removed_names_warn_and_still_resolve(name):
     module = importlib.import_module(_DEPRECATED[name][0])
-    with pytest.warns(DeprecationWarning, match=rf"ayd_ss\.{name} is deprecated.*{module.__name__}"):
+    pattern = rf"ayd_ss\.{name} is deprecated.*{module.__name__}"
+    with pytest.warns(DeprecationWarning, match=pattern):
         obj = getattr(ayd_ss, name)
     assert obj is getattr(module, name)
     assert name not in ayd_ss.__all__ and name not in dir(ayd_ss)

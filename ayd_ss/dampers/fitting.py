@@ -167,8 +167,8 @@ def read_damper_csv(path: str | os.PathLike) -> DamperData:
     ``loss_stiffness_N_per_m``, or ``stiffness_magnitude_N_per_m`` and
     ``loss_angle_deg``; other columns are ignored. The delimiter (comma, semicolon or
     tab) is the header row's; with a semicolon or tab a decimal comma is read as well.
-    Lines starting with ``#`` and blank lines are skipped. Rows are numbered as lines of the file, from 1 (as a spreadsheet
-    shows them).
+    Lines starting with ``#`` and blank lines are skipped. Rows are numbered as lines of
+    the file, from 1 (as a spreadsheet shows them).
 
     Parameters
     ----------
