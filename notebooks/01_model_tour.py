@@ -17,7 +17,7 @@
 # %%
 import matplotlib.pyplot as plt
 import numpy as np
-from IPython.display import display
+from IPython.display import Markdown, display
 
 from ayd_ss import ComfortModel, Vehicle, bending_mode, modal_analysis
 
@@ -35,6 +35,15 @@ bare = Vehicle.from_paper(anti_yaw=False)
 veh
 
 # %% [markdown]
+# `plot_layout` draws the model from the vehicle's own geometry: the carbody with its
+# neutral fibre and output points, the bogies, the primary and secondary suspensions and
+# the four anti-yaw dampers at the angle $\alpha$, with their brackets at depth $h$ below
+# the neutral fibre. Below the whole car, a detail of the front bogie.
+
+# %%
+ax = veh.plot_layout()
+
+# %% [markdown]
 # ### Named inputs, outputs and states
 #
 # `veh.system()` is a `control.StateSpace` whose signals carry names:
@@ -48,14 +57,16 @@ veh
 #   there;
 # * **states**: the seven generalised coordinates $q = [z_c, \theta_c, T_c, z_{b1},
 #   \theta_{b1}, z_{b2}, \theta_{b2}]$, their rates, and one internal state per Maxwell
-#   damper (`ayd_*_e`: the elongation of its dashpot).
+#   damper (`ayd_*_r`: the elongation $r$ of its spring, which carries the force $F = k r$;
+#   the dashpot takes up the rest of the damper's elongation).
 
 # %%
 sys = veh.system()
 print("inputs :", sys.input_labels)
 print("outputs:", sys.output_labels)
 print("states :", sys.state_labels)
-print(f"{sys.nstates} states with the anti-yaw dampers, {bare.system().nstates} without")
+print(f"{sys.nstates} states with the anti-yaw dampers, "
+      f"{bare.system().nstates} without")
 
 # %% [markdown]
 # The same vehicle can be assembled from one python-control subsystem per body and per
@@ -65,7 +76,8 @@ print(f"{sys.nstates} states with the anti-yaw dampers, {bare.system().nstates} 
 # %%
 ic = veh.interconnect()
 print(f"{len(ic.syslist)} subsystems, e.g. {[s.name for s in ic.syslist][:5]}")
-rel = np.abs(np.asarray(ic.A) - np.asarray(sys.A)).max() / np.abs(np.asarray(sys.A)).max()
+A_ic, A_np = np.asarray(ic.A), np.asarray(sys.A)
+rel = np.abs(A_ic - A_np).max() / np.abs(A_np).max()
 print(f"largest difference in A, relative to max |A|: {rel:.1e}")
 
 # %% [markdown]
@@ -134,8 +146,8 @@ for label, h in H.items():
 modal = {"without anti-yaw dampers": modal_analysis(bare),
          "with anti-yaw dampers": modal_analysis(veh)}
 for label, res in modal.items():
-    print(label)
-    display(res)
+    # a Markdown heading, not print(): printed text would be gathered above both tables
+    display(Markdown(f"**{label}**"), res)
 
 # %%
 fig, ax = plt.subplots(figsize=(9, 5.5))
@@ -236,7 +248,8 @@ print("bending nodes near xi =", np.round(nodes, 2), "m; pivots at +-", p.ac, "m
 
 
 # Each mode's dominant coordinate, and the peak displacement per unit of it (m per unit)
-basis = {"bounce": ("zc", 1.0), "pitch": ("thc", p.Lc / 2), "bending": ("Tc", np.abs(X).max())}
+basis = {"bounce": ("zc", 1.0), "pitch": ("thc", p.Lc / 2),
+         "bending": ("Tc", np.abs(X).max())}
 
 
 def carbody_shape(vehicle, name):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 
 from ._common import (
     CliError,
@@ -45,8 +46,18 @@ def run(args: argparse.Namespace) -> int:
     veh = vehicle_from_args(args)
     res = evaluate(veh, args.speed, track=args.track, method=args.method,
                    weighting=args.weighting)
+    fit = args.track.fit_error_at(args.speed / 3.6) if hasattr(
+        args.track, "fit_error_at") else None  # a fitted PSD table: how well it serves here
+    note = args.track.speed_note(args.speed) if hasattr(args.track, "speed_note") else None
+    if note:  # e.g. an FRA class above its permitted speed: one line, not a warning dump
+        sys.stderr.write(f"ayd-ss nmv: warning: {note}\n")
     if args.json:
-        print(json.dumps(res.to_dict()))
+        out = res.to_dict()
+        if fit is not None:
+            out["fit_error"] = fit.to_dict()
+        if note:
+            out["warnings"] = [note]
+        print(json.dumps(out))
     else:
         track = (f"A={res.track_A:.4g} rad m" if res.track_A is not None
                  else getattr(args.track, "name", "") or str(args.track))
@@ -54,4 +65,6 @@ def run(args: argparse.Namespace) -> int:
               f"method {args.method}, weighting {args.weighting}")
         print(f"anti-yaw dampers: {damper_label(veh.damper)}")
         print(res.table())
+        if fit is not None:
+            print(fit.summary())
     return 0

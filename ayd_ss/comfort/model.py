@@ -21,6 +21,7 @@ and the factorisations that the methods share.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -40,6 +41,7 @@ from ..excitation.delays import PadeSettings
 from ..excitation.track import TrackSpectrum, track_spectrum
 from ..model.elements import VehicleDescription
 from ..model.vehicle import Vehicle
+from ..options import DEFAULT_POLICY, Policy, get_options
 from ..weighting.filters import WEIGHTINGS, wab_matrices
 from .formulas import Z95 as Z95
 from .formulas import nmv_from_rms as nmv_from_rms
@@ -132,9 +134,10 @@ class NMVResult:
         What was computed (``track_A`` is None for a spectrum without a coefficient ``A``).
     center, front, rear : float
         NMV_z at C, B1 and B2 (properties; AttributeError if the vehicle lacks the point).
-    rms, rms_unweighted : dict
-        Weighted and unweighted RMS (m/s^2) keyed ``center/front/rear`` for C/B1/B2 and
-        by name for other points.
+    rms, rms_unweighted : PointMap
+        Weighted and unweighted RMS (m/s^2) keyed by the description's point names (C,
+        B1, B2 for the reference), in row order; the aliases ``center``, ``front``,
+        ``rear`` are accepted on lookup.
     """
 
     points: PointMap
@@ -167,12 +170,12 @@ class NMVResult:
         return self._ref("rear")
 
     @property
-    def rms(self) -> dict[str, float]:
-        return {_LABEL.get(n, n): p.rms for n, p in self.points.items()}
+    def rms(self) -> PointMap:
+        return PointMap((n, p.rms) for n, p in self.points.items())
 
     @property
-    def rms_unweighted(self) -> dict[str, float]:
-        return {_LABEL.get(n, n): p.rms_unweighted for n, p in self.points.items()}
+    def rms_unweighted(self) -> PointMap:
+        return PointMap((n, p.rms_unweighted) for n, p in self.points.items())
 
     def to_dict(self) -> dict:
         """JSON form used by ``ayd-ss nmv --json``.
@@ -184,7 +187,9 @@ class NMVResult:
         out: dict = {a: self.points[n].nmv for a, n in REFERENCE_POINTS.items()
                      if n in self.points}
         out.update({
-            "rms": self.rms, "rms_unweighted": self.rms_unweighted,
+            "rms": {_LABEL.get(n, n): p.rms for n, p in self.points.items()},
+            "rms_unweighted": {_LABEL.get(n, n): p.rms_unweighted
+                               for n, p in self.points.items()},
             "comfort": {_LABEL.get(n, n): p.comfort for n, p in self.points.items()},
             "points": {n: p.to_dict() for n, p in self.points.items()},
             "speed_kmh": self.speed_kmh, "track_A": self.track_A, "method": self.method,
@@ -279,13 +284,18 @@ class ComfortModel:
     weighting : str
         A parameter set of :data:`ayd_ss.weighting.filters.WEIGHTINGS` (EN 12299 by
         default).
-    cond_limit : float
+    cond_limit : float, optional
         Largest accepted condition number (1-norm) of the vehicle's eigenvector matrix
         for the closed-form path; above it, every speed uses the Gramian + ``expm`` path.
+        By default ``policy.cond_limit``.
+    policy : Policy, optional
+        The numerical thresholds (:mod:`ayd_ss.options`); by default the one in force
+        (:func:`ayd_ss.options.get_options`) when the model is built.
 
     Attributes
     ----------
     plant : Plant
+    policy : Policy
     point_names : list of str
     wab : tuple of ndarray
         ``(A, B, C, D)`` of the weighting filter.
@@ -297,17 +307,22 @@ class ComfortModel:
     """
 
     def __init__(self, vehicle: Vehicle | VehicleDescription | Plant, *,
-                 weighting: str = "en12299", cond_limit: float = 1e8) -> None:
+                 weighting: str = "en12299", cond_limit: float | None = None,
+                 policy: Policy | None = None) -> None:
         self.plant = plant = as_plant(vehicle)
         self.vehicle = vehicle if isinstance(vehicle, Vehicle) else None
-        self.cond_limit = positive("cond_limit", cond_limit)
+        policy = get_options() if policy is None else policy
+        if cond_limit is not None:
+            policy = dataclasses.replace(policy, cond_limit=positive("cond_limit", cond_limit))
+        self.policy = policy
+        self.cond_limit = policy.cond_limit
         self.weighting = one_of("weighting", weighting, WEIGHTINGS)
         self.point_names = list(plant.points)
         lam, V = np.linalg.eig(plant.A)
         check_stable(plant.A, "the vehicle", eigenvalues=lam)
-        _warn_if_stiff(lam)
+        _warn_if_stiff(lam, policy)
         self.wab, wab_modal = _wab_modal(weighting)
-        self._modal = _exact.modal_form(plant, lam, V, wab_modal, self.cond_limit)
+        self._modal = _exact.modal_form(plant, lam, V, wab_modal, policy)
 
     # the plant's parts, by their earlier names
     A = property(lambda self: self.plant.A)
@@ -476,18 +491,23 @@ def _physical(vw: np.ndarray, vu: np.ndarray) -> bool:
     return bool(0 < vw.min() and vw.max() < math.inf and 0 < vu.min() and vu.max() < math.inf)
 
 
-STIFF_RATE = 2e9  # above dampers.reduction.FAST_RATE: faster law states are residualised
-"""Largest ``|eigenvalue|`` of the vehicle (rad/s) above which the exact variances are
-reported as inaccurate (:class:`NumericalAccuracyWarning`)."""
+def __getattr__(name: str):
+    # the former module constant: now a field of ayd_ss.options.Policy
+    if name == "STIFF_RATE":
+        warnings.warn("ayd_ss.comfort.model.STIFF_RATE is deprecated: use "
+                      "ayd_ss.options.get_options().stiff_rate", DeprecationWarning,
+                      stacklevel=2)
+        return DEFAULT_POLICY.stiff_rate
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _warn_if_stiff(lam: np.ndarray) -> None:
+def _warn_if_stiff(lam: np.ndarray, policy: Policy) -> None:
     # Both exact routes (closed form and Gramian + expm) lose about 1e-14 x max|lambda|
     # relative accuracy when a law relaxes far faster than the vehicle moves: measured
     # 1.5e-7 at 1e8 rad/s, 1.7e-6 at 1e9 and 8.5e-5 at 1e10 (Maxwell k/c = 1e8 ... 1e10,
     # against frequency integration and the dashpot limit). Slow poles do no such harm.
     fastest = float(np.abs(lam).max())
-    if fastest > STIFF_RATE:
+    if fastest > policy.stiff_rate:
         warnings.warn(
             f"the vehicle has an eigenvalue of magnitude {fastest:.2e} rad/s: exact variances "
             f"are accurate to only about {1e-14 * fastest:.0e} relative; a law this stiff is "
@@ -591,8 +611,10 @@ def nmv(
     --------
     >>> from ayd_ss import nmv
     >>> res = nmv(300.0, k=1e7, c=5e5)
-    >>> sorted(res.rms)
-    ['center', 'front', 'rear']
+    >>> list(res.rms)
+    ['C', 'B1', 'B2']
+    >>> res.rms["center"] == res.rms["C"]
+    True
     """
     veh = Vehicle.from_paper(k, c, alpha_deg, anti_yaw=anti_yaw)
     return evaluate(veh, speed_kmh, track=track, method=method, weighting=weighting, pade=pade)
