@@ -98,15 +98,14 @@ from .comfort.model import (
 from .comfort.plant import Plant
 from .comfort.psd import acceleration_psd
 from .comfort.simulate import PointSimulation, SimulationResult, simulate_comfort
-from .weighting.en12299 import (
+from .comfort.standard_method import (
     RecordIndex,
     comfort_from_acceleration,
     continuous_comfort,
-    digital_wab_response,
     index_from_acceleration,
     standard_nmv,
-    weight_acceleration,
 )
+from .weighting.en12299 import digital_wab_response, weight_acceleration
 
 # isort: split
 # -- lateral ---------------------------------------------------------------------------------
@@ -136,12 +135,16 @@ from .studies.sweep import (
 
 # isort: split
 # -- io --------------------------------------------------------------------------------------
-from .dampers import load_damper_file, read_damper_csv, save_damper_file
-from .dampers.fitting import sample_data_path, save_fit
-from .excitation.measured import read_profile_csv
-from .excitation.tabulated import read_psd_csv
+from .io.damper_files import (
+    load_damper_file,
+    read_damper_csv,
+    sample_data_path,
+    save_damper_file,
+    save_fit,
+)
 from .io.signals import AccelerationRecord, read_acceleration_csv
-from .model.vehicle_file import data_path, load_vehicle, save_vehicle
+from .io.track_files import read_profile_csv, read_psd_csv
+from .io.vehicle_file import data_path, load_vehicle, save_vehicle
 
 # isort: split
 # -- errors ----------------------------------------------------------------------------------
@@ -192,9 +195,9 @@ __all__ = [
 # resolves, once per access with a DeprecationWarning naming its module.
 _DEPRECATED = {
     "vehicle_system": ("ayd_ss.model.vehicle", "use Vehicle.from_paper(k, c, alpha_deg).system()"),
-    "grid_variances": ("ayd_ss.comfort.batched",
+    "grid_variances": ("ayd_ss.comfort.grid",
                        "an SI kernel (speeds in m/s, angles in radians); use nmv_many or sweep"),
-    "GridVariances": ("ayd_ss.comfort.batched", "the result of grid_variances"),
+    "GridVariances": ("ayd_ss.comfort.grid", "the result of grid_variances"),
     "wab_matrices": ("ayd_ss.weighting.filters", "a numpy kernel of wab; use wab"),
     "delay_block": ("ayd_ss.excitation.delays", "an SI kernel (delay in s)"),
     "wheelset_delays": ("ayd_ss.excitation.delays", "an SI kernel (delays in s)"),
