@@ -72,11 +72,14 @@ def _path_error(args, exc: OSError) -> str:
     """Name the option whose path failed, e.g. ``--out=/x/y is not allowed: ...``."""
     failed = str(exc.filename or "")
     reason = exc.strerror or str(exc)
+    expected = "a writable/readable path"
+    if isinstance(exc, IsADirectoryError):  # said as what it is, not as a missing file
+        reason, expected = "it is a directory", "a file"
     for key, value in vars(args).items():
         if isinstance(value, str) and value and key not in ("command", "func") and (
                 failed.startswith(value.rstrip("/")) or value.startswith(failed or "\0")):
             return (f"--{key.replace('_', '-')}={value} is not allowed: {reason} "
-                    f"({failed}); expected a writable/readable path")
+                    f"({failed}); expected {expected}")
     return f"cannot use path {failed}: {reason}"
 
 

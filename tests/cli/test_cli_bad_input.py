@@ -223,10 +223,12 @@ def test_a_vehicle_file_with_an_absurd_inertia_is_refused(capsys, tmp_path):
     fails(capsys, ["nmv", "--speed", "300", "--vehicle", str(f)], "Jc=1e-09 kg m^2 is not allowed")
 
 
-@pytest.mark.parametrize("command", ["comfort-from-signal", "fit-damper"])
-def test_a_directory_is_called_a_directory(capsys, tmp_path, command):
-    line = fails(capsys, [command, str(tmp_path)], str(tmp_path))
+@pytest.mark.parametrize("argv", [["comfort-from-signal", "{dir}"], ["fit-damper", "{dir}"],
+                                  ["eig", "--damper-file", "{dir}"]])
+def test_a_directory_is_called_a_directory(capsys, tmp_path, argv):
+    line = fails(capsys, [a.format(dir=tmp_path) for a in argv], str(tmp_path))
     assert "is a directory" in line and "no such file" not in line.lower()
+    assert "writable" not in line
 
 
 def test_fit_damper_reads_a_semicolon_csv_as_comfort_from_signal_does(capsys, tmp_path):
