@@ -20,177 +20,36 @@ says where it went.
 
 from __future__ import annotations
 
+import ast
 import importlib
 import warnings
+from pathlib import Path
 
 from ._version import __version__ as __version__
 
-# isort: split
-# -- model -----------------------------------------------------------------------------------
-from .model.bending import BendingMode, Carbody, bending_mode
-from .model.elements import Coordinate, Element, OutputPoint, VehicleDescription
-from .model.layout import Point
-from .model.modal import ModalResult, modal_analysis
-from .model.parameters import VehicleParameters
-from .model.vehicle import Vehicle
 
-# isort: split
-# -- dampers ---------------------------------------------------------------------------------
-from .dampers import (
-    DamperModel,
-    GeneralizedMaxwell,
-    InerterSpringDamper,
-    KelvinVoigt,
-    Maxwell,
-    MaxwellBushing,
-    Zener,
-    check_passivity,
-    damper_from_params,
-    fit_damper,
-    is_passive,
-)
+def _exports() -> tuple[dict[str, str], list[str]]:
+    """Where each public name is defined, and ``__all__``, read from ``__init__.pyi``.
 
-# isort: split
-# -- excitation ------------------------------------------------------------------------------
-from .excitation.catalogue import plot_track_spectra
-from .excitation.delays import PadeSettings
-from .excitation.fra import FRASpectrum, fra_spectrum
-from .excitation.measured import measured_spectrum
-from .excitation.profiles import TrackProfile, track_profile
-from .excitation.tabulated import TabulatedSpectrum, fit_track_psd
-from .excitation.track import TRACK_QUALITY, TrackSpectrum, track_spectrum
-from .io.track_files import parse_track
+    The stub is the one list of the public names: type checkers read it, and this module
+    imports each name from the module it names on first access (the pattern of
+    scientific-python's lazy_loader), so ``import ayd_ss`` loads no subpackage, and
+    ``ayd-ss nmv`` loads only what the closed-form path needs.
+    """
+    tree = ast.parse(Path(__file__).with_suffix(".pyi").read_text(encoding="utf-8"))
+    where: dict[str, str] = {}
+    names: list[str] = []
+    for node in tree.body:
+        if isinstance(node, ast.ImportFrom) and node.module != "_version":
+            for alias in node.names:
+                where[alias.asname or alias.name] = "." * node.level + (node.module or "")
+        elif isinstance(node, ast.Assign) and any(
+                isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets):
+            names = list(ast.literal_eval(node.value))
+    return where, names
 
-# isort: split
-# -- weighting -------------------------------------------------------------------------------
-from .weighting.filters import (
-    EN12299_WB,
-    ISO2631_WK,
-    ISO8041_WB,
-    SPERLING_BS,
-    WEIGHTINGS,
-    RationalWeighting,
-    wa,
-    wab,
-    wb,
-    weighting_response,
-)
-from .weighting.scales import ComfortScale
-from .weighting.sperling import SperlingScale
 
-# isort: split
-# -- comfort ---------------------------------------------------------------------------------
-from ._units import kmh_to_ms
-from .comfort.batched import BatchResult, nmv_many
-from .comfort.caches import clear_caches
-from .comfort.chain import comfort_chain, track_transfer
-from .comfort.gradients import Gradient, nmv_gradient
-from .comfort.indices import RIDE_INDICES, IndexResult, plot_weightings, ride_index
-from .comfort.methods import METHODS
-from .comfort.model import (
-    ComfortModel,
-    NMVResult,
-    PointComfort,
-    comfort_class,
-    evaluate,
-    nmv,
-    nmv_from_rms,
-)
-from .comfort.plant import Plant
-from .comfort.psd import acceleration_psd
-from .comfort.simulate import PointSimulation, SimulationResult, simulate_comfort
-from .comfort.standard_method import (
-    RecordIndex,
-    comfort_from_acceleration,
-    continuous_comfort,
-    index_from_acceleration,
-    standard_nmv,
-)
-from .weighting.en12299 import digital_wab_response, weight_acceleration
-
-# isort: split
-# -- lateral ---------------------------------------------------------------------------------
-from .lateral import (
-    CriticalSpeed,
-    LateralParameters,
-    LateralVehicle,
-    critical_speed,
-    lateral_parameters_from_mapping,
-)
-
-# isort: split
-# -- studies ---------------------------------------------------------------------------------
-from .studies.design_map import best_design, design_map
-from .studies.design_optimum import DesignOptimum, optimal_design
-from .studies.optimum import OptimalDamping, Table3, optimal_damping, table3
-from .studies.report import ReportSettings, build_report
-from .studies.sweep import (
-    Execution,
-    SweepSpec,
-    load_sweep,
-    open_sweep,
-    run_sweep,
-    save_sweep,
-    sweep,
-)
-
-# isort: split
-# -- io --------------------------------------------------------------------------------------
-from .io.damper_files import (
-    load_damper_file,
-    read_damper_csv,
-    sample_data_path,
-    save_damper_file,
-    save_fit,
-)
-from .io.signals import AccelerationRecord, read_acceleration_csv
-from .io.track_files import read_profile_csv, read_psd_csv
-from .io.vehicle_file import data_path, load_vehicle, save_vehicle
-
-# isort: split
-# -- errors ----------------------------------------------------------------------------------
-from ._validation import ConvergenceError, NumericalAccuracyWarning, UnstableSystemError
-from .dampers import PassivityWarning, StiffLawError
-
-__all__ = [
-    # model
-    "Vehicle", "VehicleParameters", "Carbody", "BendingMode", "bending_mode", "Point",
-    "VehicleDescription", "Coordinate", "Element", "OutputPoint", "ModalResult",
-    "modal_analysis",
-    # dampers
-    "DamperModel", "Maxwell", "KelvinVoigt", "Zener", "MaxwellBushing", "GeneralizedMaxwell",
-    "InerterSpringDamper", "damper_from_params", "check_passivity", "is_passive", "fit_damper",
-    # excitation
-    "TrackSpectrum", "track_spectrum", "TRACK_QUALITY", "FRASpectrum", "fra_spectrum",
-    "TabulatedSpectrum", "fit_track_psd", "measured_spectrum", "parse_track",
-    "plot_track_spectra", "TrackProfile", "track_profile", "PadeSettings",
-    # weighting
-    "WEIGHTINGS", "RationalWeighting", "EN12299_WB", "ISO8041_WB", "ISO2631_WK", "SPERLING_BS",
-    "wa", "wb", "wab", "weighting_response", "ComfortScale", "SperlingScale",
-    # comfort: of a vehicle model
-    "nmv", "evaluate", "ride_index", "nmv_many", "nmv_gradient", "ComfortModel", "Plant",
-    "METHODS", "RIDE_INDICES", "NMVResult", "PointComfort", "IndexResult", "BatchResult",
-    "Gradient", "comfort_class", "nmv_from_rms", "kmh_to_ms", "comfort_chain",
-    "track_transfer", "acceleration_psd", "plot_weightings", "clear_caches",
-    # comfort: in the time domain and of measured records
-    "simulate_comfort", "SimulationResult", "PointSimulation", "comfort_from_acceleration",
-    "index_from_acceleration", "RecordIndex", "weight_acceleration", "digital_wab_response",
-    "standard_nmv", "continuous_comfort",
-    # lateral
-    "LateralVehicle", "LateralParameters", "CriticalSpeed", "critical_speed",
-    "lateral_parameters_from_mapping",
-    # studies
-    "sweep", "run_sweep", "SweepSpec", "Execution", "load_sweep", "open_sweep", "save_sweep",
-    "design_map", "best_design", "optimal_damping", "OptimalDamping", "table3", "Table3",
-    "optimal_design", "DesignOptimum", "build_report", "ReportSettings",
-    # io
-    "load_vehicle", "save_vehicle", "data_path", "read_acceleration_csv", "AccelerationRecord",
-    "read_psd_csv", "read_profile_csv", "read_damper_csv", "load_damper_file",
-    "save_damper_file", "save_fit", "sample_data_path",
-    # errors
-    "ConvergenceError", "UnstableSystemError", "NumericalAccuracyWarning", "PassivityWarning",
-    "StiffLawError",
-]
+_WHERE, __all__ = _exports()
 
 # Names that left this namespace: name -> (module that defines it, why it left). Each still
 # resolves, once per access with a DeprecationWarning naming its module.
@@ -209,6 +68,10 @@ _DEPRECATED = {
 
 
 def __getattr__(name: str):
+    if name in _WHERE:
+        value = getattr(importlib.import_module(_WHERE[name], __name__), name)
+        globals()[name] = value  # looked up once
+        return value
     try:
         module, why = _DEPRECATED[name]
     except KeyError:
@@ -219,4 +82,4 @@ def __getattr__(name: str):
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) - set(_DEPRECATED))
+    return sorted(set(__all__) | {"__version__"})

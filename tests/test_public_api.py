@@ -21,8 +21,17 @@ PUBLIC = list(ayd_ss.__all__)
 
 def test_all_has_no_duplicates_and_names_exist():
     assert len(ayd_ss.__all__) == len(set(ayd_ss.__all__))
-    missing = [n for n in ayd_ss.__all__ if n not in vars(ayd_ss)]
+    missing = [n for n in ayd_ss.__all__ if not hasattr(ayd_ss, n)]
     assert not missing
+
+
+def test_names_load_on_first_use_from_the_stub():
+    # every name of the stub resolves to the object of the module the stub names
+    for name, module in ayd_ss._WHERE.items():
+        mod = importlib.import_module(module, "ayd_ss")
+        assert getattr(ayd_ss, name) is getattr(mod, name), name
+    assert set(ayd_ss._WHERE) == set(ayd_ss.__all__)
+    assert set(dir(ayd_ss)) >= set(ayd_ss.__all__)
 
 
 def test_star_import_gives_exactly_all():
@@ -36,7 +45,7 @@ def test_no_public_name_outside_all():
     # every public attribute is either listed or a subpackage
     extra = [n for n, v in vars(ayd_ss).items() if not n.startswith("_")
              and n not in ayd_ss.__all__ and not isinstance(v, types.ModuleType)
-             and n not in ("annotations", "importlib", "warnings")]  # __init__'s own imports
+             and n not in ("annotations", "ast", "importlib", "warnings", "Path")]
     assert not extra
 
 
