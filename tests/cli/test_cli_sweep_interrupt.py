@@ -38,10 +38,13 @@ def _one_run(out, delay: float):
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     t0 = time.monotonic()
-    while time.monotonic() - t0 < 120.0:  # both workers started and a task finished
-        if len(_children(proc.pid)) >= 2 and any(parts_dir(out).glob("chunk-*.npz")):
-            break
+    # both workers started and a task finished (generous: start-up alone can take 30 s on
+    # a loaded machine)
+    while not (len(_children(proc.pid)) >= 2 and any(parts_dir(out).glob("chunk-*.npz"))):
         assert proc.poll() is None, proc.communicate()
+        if time.monotonic() - t0 > 600.0:
+            proc.kill()
+            raise AssertionError(f"no finished task after 600 s: {proc.communicate()}")
         time.sleep(0.01)
     workers = _children(proc.pid)
     time.sleep(delay)  # land the signal at different moments of the run
