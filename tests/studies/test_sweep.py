@@ -168,7 +168,7 @@ def test_progress_bar_is_shown_on_request(capsys):
 
 
 @pytest.mark.parametrize("kw, msg", [
-    (dict(speed_kmh=[-1.0]), "speed_kmh=-1 km/h is not allowed"),
+    (dict(speed_kmh=[-1.0]), "speed_kmh[0]=-1.0 is not allowed: expected a speed in (0, 600] km/h"),
     (dict(speed_kmh=[100.0, 100.0]), "expected distinct values"),
     (dict(speed_kmh=300.0, k=[0.0]), "k=0 N/m is not allowed"),
     (dict(speed_kmh=300.0, alpha_deg=95.0), "alpha_deg=95 deg is not allowed"),
