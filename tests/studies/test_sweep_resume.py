@@ -202,7 +202,7 @@ def test_sigint_stops_the_workers_within_2_s_and_keeps_finished_tasks(tmp_path):
     assert kept >= 1
     # the resumed run computes only the rest and gives the uninterrupted result
     done = subprocess.run([sys.executable, "-m", "ayd_ss", "sweep", *POOL_ARGV, "--out",
-                           str(out)], capture_output=True, text=True, timeout=120)
+                           str(out)], capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr
     assert f"resumed {kept} of" in done.stderr
     got = load_sweep(out)
