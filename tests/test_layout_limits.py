@@ -1,8 +1,6 @@
 """Layout limits of the library: no source file over MAX_LINES lines.
 
-A file that holds several jobs is split by job. The files that are over the limit today
-are listed in ALLOWED, to be emptied as they are split; any other file over the limit
-fails.
+A file that holds several jobs is split by job; no file is over the limit.
 """
 
 from pathlib import Path
@@ -11,14 +9,6 @@ import ayd_ss
 
 MAX_LINES = 700
 PACKAGE = Path(ayd_ss.__file__).resolve().parent
-
-ALLOWED = {
-    "comfort/batched.py",
-    "studies/report.py",
-    "studies/sweep.py",
-}
-"""Files over the limit that are still to be split (paths relative to ``ayd_ss/``)."""
-
 
 def _line_counts(root: Path = PACKAGE) -> dict[str, int]:
     return {p.relative_to(root).as_posix(): len(p.read_text(encoding="utf-8").splitlines())
@@ -30,11 +20,9 @@ def test_the_package_under_test_is_this_tree():
     assert (PACKAGE / "io" / "vehicle_file.py").is_file()
 
 
-def test_no_new_file_over_the_limit():
-    over = {path: n for path, n in _line_counts().items()
-            if n > MAX_LINES and path not in ALLOWED}
-    assert not over, (f"files over {MAX_LINES} lines: {over}; split them by job (the "
-                      "allow-list is for files that predate the limit)")
+def test_no_file_over_the_limit():
+    over = {path: n for path, n in _line_counts().items() if n > MAX_LINES}
+    assert not over, f"files over {MAX_LINES} lines: {over}; split them by job"
 
 
 def test_the_counter_sees_a_long_file(tmp_path):
