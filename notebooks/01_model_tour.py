@@ -15,6 +15,8 @@
 # shapes.
 
 # %%
+import textwrap
+
 import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
@@ -62,9 +64,10 @@ ax = veh.plot_layout()
 
 # %%
 sys = veh.system()
-print("inputs :", sys.input_labels)
-print("outputs:", sys.output_labels)
-print("states :", sys.state_labels)
+for what, labels in (("inputs", sys.input_labels), ("outputs", sys.output_labels),
+                     ("states", sys.state_labels)):
+    text = f"{what}: {', '.join(labels)}"
+    print(textwrap.fill(text, width=86, subsequent_indent="  "))
 print(f"{sys.nstates} states with the anti-yaw dampers, "
       f"{bare.system().nstates} without")
 
@@ -104,7 +107,8 @@ taus = np.asarray(veh.params.delays(V))
 print("wheelset delays tau_j (s):", np.round(taus, 4))
 
 H = {}
-for label, vehicle in (("with anti-yaw dampers", veh), ("without anti-yaw dampers", bare)):
+cases = (("with anti-yaw dampers", veh), ("without anti-yaw dampers", bare))
+for label, vehicle in cases:
     H[label], _ = ComfortModel(vehicle).track_response(2 * np.pi * f, taus)
 
 fig, axes = plt.subplots(2, 3, figsize=(14, 6.5), sharex=True)
@@ -126,10 +130,10 @@ fig.tight_layout()
 # The bending peak (6-12 Hz band) with and without the dampers, per point
 band = (f > 6) & (f < 12)
 for label, h in H.items():
-    peaks = [f"{p}: {np.abs(h[band, i]).max():7.1f} at "
+    peaks = [f"{p}: {np.abs(h[band, i]).max():.1f} at "
              f"{f[band][np.argmax(np.abs(h[band, i]))]:.2f} Hz"
              for i, p in enumerate(["C", "B1", "B2"])]
-    print(f"{label:26s}", " | ".join(peaks))
+    print(f"{label}:", " | ".join(peaks))
 
 # %% [markdown]
 # ## 3. Poles of the vehicle
@@ -146,7 +150,7 @@ for label, h in H.items():
 modal = {"without anti-yaw dampers": modal_analysis(bare),
          "with anti-yaw dampers": modal_analysis(veh)}
 for label, res in modal.items():
-    # a Markdown heading, not print(): printed text would be gathered above both tables
+    # a Markdown heading, not print(): printed text would come above both tables
     display(Markdown(f"**{label}**"), res)
 
 # %%
@@ -271,7 +275,8 @@ axes[0].plot(xi, xi / (p.Lc / 2), label=r"pitch: $\xi/(L_c/2)$")
 axes[0].plot(xi, X / np.abs(X).max(), label=r"bending: $X(\xi)/\max|X|$")
 axes[0].set_title("basis shapes")
 for ax, n in zip(axes[1:], names):
-    for label, vehicle, ls in (("without dampers", bare, "-"), ("with dampers", veh, "--")):
+    cases = (("without dampers", bare, "-"), ("with dampers", veh, "--"))
+    for label, vehicle, ls in cases:
         freq = modal_analysis(vehicle)[n].frequency_hz
         ax.plot(xi, carbody_shape(vehicle, n), ls, label=f"{label} ({freq:.2f} Hz)")
     ax.set_title(f"carbody {n} mode")

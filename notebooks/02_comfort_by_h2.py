@@ -124,7 +124,8 @@ print("area under the weighted PSD, 0.05-40 Hz (m^2/s^4):",
 # variance).
 
 # %%
-A, B, C, D = (np.asarray(m, dtype=float) for m in (chain.A, chain.B, chain.C, chain.D))
+A, B, C, D = (np.asarray(m, dtype=float)
+              for m in (chain.A, chain.B, chain.C, chain.D))
 
 # Step 1: the chain must be asymptotically stable, or no stationary variance exists.
 re_max = np.linalg.eigvals(A).real.max()
@@ -149,8 +150,9 @@ by_pade = nmv(speed_kmh, method="pade")
 by_exact = nmv(speed_kmh)
 ours = dict(zip(["center", "front", "rear"], 6 * z95 * aw))
 for key in ours:
-    print(f"{key:6s}  by hand {ours[key]:.6f}  nmv(method='pade') {getattr(by_pade, key):.6f}"
-          f"  exact delays {getattr(by_exact, key):.6f}")
+    print(f"{key:6s}  by hand {ours[key]:.6f}  "
+          f"nmv(method='pade') {getattr(by_pade, key):.6f}  "
+          f"exact delays {getattr(by_exact, key):.6f}")
 by_exact
 
 # %% [markdown]
@@ -169,7 +171,8 @@ print(f"eigenvalues of P: min {eig_P.min():.1e}, max {eig_P.max():.2e}")
 with warnings.catch_warnings(record=True) as caught:
     warnings.simplefilter("always")
     h2 = ct.norm(chain["aw_C", "w"], 2)
-print(f"ct.norm(chain['aw_C', 'w'], 2)**2 = {h2**2}  (Lyapunov by hand: {var[0]:.6f})")
+print(f"ct.norm(chain['aw_C', 'w'], 2)**2 = {h2**2}  "
+      f"(Lyapunov by hand: {var[0]:.6f})")
 for w in caught:
     print("python-control warned:", w.message)
 
@@ -224,9 +227,11 @@ err = {}
 for v_kmh in speeds_kmh:
     exact = model.variances(v_kmh / 3.6)[0]
     err[v_kmh] = [np.max(np.abs(model.variances(
-        v_kmh / 3.6, method="pade", pade=PadeSettings(order=int(n), sections=sections))[0]
-        / exact - 1)) for n in orders]
-nstates = [comfort_chain(veh, 300.0, pade=PadeSettings(order=int(n), sections=sections)).nstates
+        v_kmh / 3.6, method="pade",
+        pade=PadeSettings(order=int(n), sections=sections))[0] / exact - 1))
+        for n in orders]
+nstates = [comfort_chain(veh, 300.0,
+                         pade=PadeSettings(order=int(n), sections=sections)).nstates
            for n in orders]
 
 fig, axes = plt.subplots(1, 2, figsize=(13, 4.2))
@@ -273,7 +278,8 @@ fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
 for standard, ls in (("en12299", "-"), ("iso8041", "--")):
     resp = ct.frequency_response(wab(standard), 2 * np.pi * f)
     axes[0].loglog(f, np.abs(resp.complex), ls, label=f"$W_{{ab}}$ {standard}")
-    axes[1].semilogx(f, np.degrees(np.unwrap(np.angle(resp.complex))), ls, label=standard)
+    phase = np.degrees(np.unwrap(np.angle(resp.complex)))
+    axes[1].semilogx(f, phase, ls, label=standard)
 for fm in (1.2, 8.0):
     for ax in axes:
         ax.axvline(fm, color="0.6", lw=0.8, ls=":")

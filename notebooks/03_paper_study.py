@@ -69,10 +69,12 @@ def filtering_speeds(f_mode, L):
 dips = {
     "bounce, pivots 19 m": (filtering_speeds(f_bounce, L_pivot), "C0", ":"),
     "bending, pivots 19 m": (filtering_speeds(f_bending, L_pivot)[:4], "C3", ":"),
-    "bending, wheelbase 2.56 m": (filtering_speeds(f_bending, L_wheelbase), "C2", "-."),
+    "bending, wheelbase 2.56 m": (filtering_speeds(f_bending, L_wheelbase),
+                                  "C2", "-."),
 }
 for label, (v, _, _) in dips.items():
-    print(f"{label:26s}: excitation vanishes at", ", ".join(f"{x:.0f}" for x in v), "km/h")
+    at = ", ".join(f"{x:.0f}" for x in v)
+    print(f"{label:26s}: excitation vanishes at {at} km/h")
 
 V = np.linspace(vmin, vmax, 2000) / 3.6  # m/s
 fig, ax = plt.subplots(figsize=(10, 3.5))
@@ -116,7 +118,8 @@ for i, (_point, plabel) in enumerate(points):
             ax.set_xlabel("speed (km/h)")
 handles = axes[0, 0].get_legend_handles_labels()
 lines = [plt.Line2D([], [], color=col, ls=ls) for _, col, ls in dips.values()]
-axes[0, 0].legend(handles[0] + lines, handles[1] + list(dips), fontsize=7, loc="upper left")
+axes[0, 0].legend(handles[0] + lines, handles[1] + list(dips), fontsize=7,
+                  loc="upper left")
 fig.tight_layout()
 
 # %% [markdown]

@@ -52,7 +52,8 @@ bushed
 law = bushed.statespace()
 print(law.input_labels, "->", law.output_labels, "states", law.state_labels)
 w = 2 * np.pi * np.logspace(-2, 2, 200)
-gap = np.max(np.abs(law_dynamic_stiffness(bushed, w) / bushed.dynamic_stiffness(w) - 1))
+ratio = law_dynamic_stiffness(bushed, w) / bushed.dynamic_stiffness(w)
+gap = np.max(np.abs(ratio - 1))
 print(f"state space vs closed-form Z: max relative difference {gap:.1e}")
 print("passive:", is_passive(bushed))
 
@@ -148,7 +149,8 @@ fig.tight_layout()
 # fibre, so pitch and bending respond most.
 
 # %%
-print(f"{'damper':34s}" + "".join(f"{m:>18s}" for m in ("bounce", "pitch", "bending")))
+modes = ("bounce", "pitch", "bending")
+print(f"{'damper':34s}" + "".join(f"{m:>18s}" for m in modes))
 for label, veh in vehicles.items():
     res = modal_analysis(veh)
     cells = "".join(f"{res[m].frequency_hz:8.2f} Hz {res[m].damping_ratio:6.3f}"
@@ -200,7 +202,8 @@ fig, axes = plt.subplots(1, 3, figsize=(15, 4.2), sharey=True)
 for label, veh in vehicles.items():
     G = acceleration_psd(veh, 300.0, f)
     for ax, key in zip(axes, ("center", "front", "rear")):
-        ax.semilogy(f, G[key], lw=1, label=label, ls="--" if label.startswith("no ") else "-")
+        ls = "--" if label.startswith("no ") else "-"
+        ax.semilogy(f, G[key], lw=1, label=label, ls=ls)
 for ax, point in zip(axes, ("C", "B1", "B2")):
     ax.set_title(f"point {point}, 300 km/h")
     ax.set_xlabel("frequency (Hz)")
