@@ -185,6 +185,11 @@ def _draw(ax, vehicle: Vehicle, *, detail: bool) -> None:
         ax.plot(pt.xi, y_floor + 0.12, marker="v", color="k", ms=7)
         ax.text(pt.xi, y_floor + 0.3, pt.name, ha="center", va="bottom", fontsize=fs + 1)
 
+    for artist in (*ax.lines, *ax.patches, *ax.texts):
+        # the detail shows part of the drawing: what lies outside its axes is clipped,
+        # and no drawn part widens the figure's tight bounding box (notebooks, the docs)
+        artist.set_clip_on(True)
+        artist.set_in_layout(False)
     if detail:  # the front bogie, its suspensions and dampers
         _dimension(ax, p.ac - p.ab, p.ac + p.ab, -0.3, f"2 ab = {2 * p.ab:.3g} m")
         _dimension(ax, p.ac, p.ac + p.b, y_floor + 0.9, f"b = {p.b:.3g} m")

@@ -197,7 +197,7 @@ def _notebook_summary(src: Path) -> tuple[str, str]:
     title = first.strip("# ").split("—", 1)[-1].strip()
     row = re.search(rf"^\| `{re.escape(src.name)}` \| (.*) \|$",
                     (DOCS / "tutorials.md").read_text(encoding="utf-8"), flags=re.M)
-    text = re.sub(r"[`*]", "", row.group(1)) if row else ""
+    text = re.sub(r"[`*$]", "", row.group(1)) if row else ""
     return title, html.escape(text)
 
 
