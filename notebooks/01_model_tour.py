@@ -133,7 +133,7 @@ for label, h in H.items():
     peaks = [f"{p}: {np.abs(h[band, i]).max():.1f} at "
              f"{f[band][np.argmax(np.abs(h[band, i]))]:.2f} Hz"
              for i, p in enumerate(["C", "B1", "B2"])]
-    print(f"{label}:", " | ".join(peaks))
+    print(f"{label}:\n   ", " | ".join(peaks))
 
 # %% [markdown]
 # ## 3. Poles of the vehicle
