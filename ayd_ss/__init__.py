@@ -9,7 +9,8 @@ The public names, by topic (``__all__`` lists them in this order):
 - **comfort**: NMV and the other ride indices of a vehicle, batched and differentiated,
   in the frequency and the time domain, and of measured records;
 - **lateral**: the lateral model and its critical (hunting) speed;
-- **studies**: sweeps, design maps, optima and the report;
+- **studies**: sweeps, design maps, optima, the report and the Jupyter explorer;
+- **numerical options**: the thresholds of the closed form (:func:`set_options`);
 - **io**: reading and writing vehicle, damper, track and acceleration files;
 - **errors**: the exceptions and warnings the toolkit raises.
 

@@ -37,6 +37,13 @@ from .dampers import (
     fit_damper as fit_damper,
     is_passive as is_passive,
 )
+from .dampers import (
+    BlowOffDamper as BlowOffDamper,
+    NonlinearDamper as NonlinearDamper,
+    TableDamper as TableDamper,
+    is_nonlinear as is_nonlinear,
+)
+from .dampers.blow_off_fit import fit_blow_off as fit_blow_off
 
 # -- excitation ------------------------------------------------------------------------------
 from .excitation.catalogue import plot_track_spectra as plot_track_spectra
@@ -74,6 +81,12 @@ from .weighting.sperling import SperlingScale as SperlingScale
 # -- comfort ---------------------------------------------------------------------------------
 from ._units import kmh_to_ms as kmh_to_ms
 from .comfort.batched import BatchResult as BatchResult, nmv_many as nmv_many
+from .comfort.batched import nmv_many_result as nmv_many_result
+from .comfort.equivalent_linear import (
+    Linearisation as Linearisation,
+    equivalent_linear_nmv as equivalent_linear_nmv,
+    linearise as linearise,
+)
 from .comfort.caches import clear_caches as clear_caches
 from .comfort.chain import comfort_chain as comfort_chain, track_transfer as track_transfer
 from .comfort.gradients import Gradient as Gradient, nmv_gradient as nmv_gradient
@@ -100,6 +113,7 @@ from .comfort.simulate import (
     SimulationResult as SimulationResult,
     simulate_comfort as simulate_comfort,
 )
+from .comfort.simulate import simulate_nonlinear as simulate_nonlinear
 from .comfort.standard_method import (
     RecordIndex as RecordIndex,
     comfort_from_acceleration as comfort_from_acceleration,
@@ -120,9 +134,20 @@ from .lateral import (
     critical_speed as critical_speed,
     lateral_parameters_from_mapping as lateral_parameters_from_mapping,
 )
+from .lateral.describing_function import (
+    HuntingMap as HuntingMap,
+    hunting_amplitude_map as hunting_amplitude_map,
+    neutral_cycle as neutral_cycle,
+)
+from .lateral.nonlinear_simulation import (
+    periodic_orbit_speed as periodic_orbit_speed,
+    simulate_hunting as simulate_hunting,
+)
 
 # -- studies ---------------------------------------------------------------------------------
 from .studies.design_map import best_design as best_design, design_map as design_map
+from .studies.design_map import refine_design as refine_design
+from .studies.blow_off_study import BlowOffStudy as BlowOffStudy, blow_off_study as blow_off_study
 from .studies.design_optimum import DesignOptimum as DesignOptimum, optimal_design as optimal_design
 from .studies.optimum import (
     OptimalDamping as OptimalDamping,
@@ -140,6 +165,10 @@ from .studies.sweep import (
     save_sweep as save_sweep,
     sweep as sweep,
 )
+from .explore import explore as explore
+
+# -- numerical options -----------------------------------------------------------------------
+from .options import Policy as Policy, get_options as get_options, set_options as set_options
 
 # -- io --------------------------------------------------------------------------------------
 from .io.damper_files import (
@@ -167,6 +196,8 @@ from ._validation import (
     UnstableSystemError as UnstableSystemError,
 )
 from .dampers import PassivityWarning as PassivityWarning, StiffLawError as StiffLawError
+from .comfort.equivalent_linear import EquivalentLinearWarning as EquivalentLinearWarning
+from .studies.sweep import SweepExistsError as SweepExistsError
 
 __all__ = [
     # model
@@ -176,6 +207,7 @@ __all__ = [
     # dampers
     "DamperModel", "Maxwell", "KelvinVoigt", "Zener", "MaxwellBushing", "GeneralizedMaxwell",
     "InerterSpringDamper", "damper_from_params", "check_passivity", "is_passive", "fit_damper",
+    "BlowOffDamper", "TableDamper", "NonlinearDamper", "is_nonlinear", "fit_blow_off",
     # excitation
     "TrackSpectrum", "track_spectrum", "TRACK_QUALITY", "FRASpectrum", "fra_spectrum",
     "TabulatedSpectrum", "fit_track_psd", "measured_spectrum", "parse_track",
@@ -188,17 +220,24 @@ __all__ = [
     "METHODS", "RIDE_INDICES", "NMVResult", "PointComfort", "IndexResult", "BatchResult",
     "Gradient", "comfort_class", "nmv_from_rms", "kmh_to_ms", "comfort_chain",
     "track_transfer", "acceleration_psd", "plot_weightings", "clear_caches",
+    "nmv_many_result", "linearise", "equivalent_linear_nmv", "Linearisation",
     # comfort: in the time domain and of measured records
     "simulate_comfort", "SimulationResult", "PointSimulation", "comfort_from_acceleration",
     "index_from_acceleration", "RecordIndex", "weight_acceleration", "digital_wab_response",
     "standard_nmv", "continuous_comfort",
+    "simulate_nonlinear",
     # lateral
     "LateralVehicle", "LateralParameters", "CriticalSpeed", "critical_speed",
     "lateral_parameters_from_mapping",
+    "hunting_amplitude_map", "HuntingMap", "neutral_cycle", "simulate_hunting",
+    "periodic_orbit_speed",
     # studies
     "sweep", "run_sweep", "SweepSpec", "Execution", "load_sweep", "open_sweep", "save_sweep",
     "design_map", "best_design", "optimal_damping", "OptimalDamping", "table3", "Table3",
     "optimal_design", "DesignOptimum", "build_report", "ReportSettings",
+    "refine_design", "blow_off_study", "BlowOffStudy", "explore",
+    # numerical options
+    "set_options", "get_options", "Policy",
     # io
     "load_vehicle", "save_vehicle", "data_path", "read_acceleration_csv", "AccelerationRecord",
     "read_psd_csv", "read_profile_csv", "read_damper_csv", "load_damper_file",
@@ -206,4 +245,5 @@ __all__ = [
     # errors
     "ConvergenceError", "UnstableSystemError", "NumericalAccuracyWarning", "PassivityWarning",
     "StiffLawError",
+    "EquivalentLinearWarning", "SweepExistsError",
 ]
