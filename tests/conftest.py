@@ -69,6 +69,7 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 SLOW_FILES = frozenset({
     "tests/test_browser.py",
     "tests/test_notebooks.py",
+    "tests/test_site_links.py",
     "tests/studies/test_report.py",
     "tests/studies/test_report_damper.py",
     "tests/studies/test_report_index.py",
