@@ -143,6 +143,7 @@ CACHES = (
     ("ayd_ss.comfort.closed_form", "_pair_terms"),
     ("ayd_ss.comfort.closed_form", "_half_cached"),
     ("ayd_ss.comfort.batched", "_no_damper_model"),
+    ("ayd_ss._threads", "_controller"),  # the BLAS thread controller (one per process)
 )
 """(module, function) of every module-level cache."""
 

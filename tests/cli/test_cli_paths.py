@@ -91,13 +91,15 @@ def test_a_foreign_file_is_not_overwritten_without_force(argv, capsys, tmp_path)
     assert f.read_text(errors="replace") != "someone else's data\n"
 
 
-def test_our_own_sweep_file_is_replaced_without_force(tmp_path):
+def test_our_own_finished_sweep_of_other_options_needs_force(capsys, tmp_path):
     out = tmp_path / "s.nc"
     assert main(SWEEP + ["--out", str(out)]) == 0
-    assert main(["sweep", "--speed", "150", "--jobs", "1", "--no-progress", "--out",
-                 str(out)]) == 0
+    other = ["sweep", "--speed", "150", "--jobs", "1", "--no-progress", "--out", str(out)]
+    _one_line_exit_2(other, capsys, "--force")
     from ayd_ss.studies.sweep import load_sweep
 
+    assert list(load_sweep(out).speed_kmh.values) != [150.0]  # the finished sweep is kept
+    assert main(other + ["--force"]) == 0
     assert list(load_sweep(out).speed_kmh.values) == [150.0]
 
 

@@ -52,4 +52,4 @@ def test_limits_in_damping_recover_the_known_systems():
 
 def test_repr_html_shows_the_table():
     html = modal_analysis()._repr_html_()
-    assert "bounce" in html and "<table>" in html
+    assert "bounce" in html and "<table" in html and "</table>" in html
