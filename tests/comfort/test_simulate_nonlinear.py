@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -47,8 +48,8 @@ def test_stepper_single_maxwell_against_fine_explicit_integration():
 def test_linear_law_reproduces_simulate_comfort_realisation():
     """c1 = c2: the same realisations and hold as simulate_comfort, so the same record."""
     veh = Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e5, 0.01))
-    nl = simulate_nonlinear(veh, SPEED, realisations=2, duration_s=300.0, fs=500.0)
-    lin = simulate_comfort(SPEED, duration_s=300.0, seed=0, fs=500.0, k=1e7, c=5e5,
+    nl = simulate_nonlinear(veh, SPEED, realisations=2, duration_s=300.0, fs=400.0)
+    lin = simulate_comfort(SPEED, duration_s=300.0, seed=0, fs=400.0, k=1e7, c=5e5,
                            warmup_s=nl.warmup_s)
     for p in ("C", "B1", "B2"):
         assert nl.points[p].per_realisation[0] == pytest.approx(lin[p].rms, rel=1e-6)
@@ -64,11 +65,56 @@ def test_bad_arguments():
         simulate_nonlinear(veh, 700.0)
 
 
+# The Monte Carlo tests run at fs = 400 Hz, the lowest rate simulate_nonlinear allows: on the
+# same band-limited track realisations the weighted RMS at 400 Hz and at 1600 Hz differ by
+# 0.02 % at sigma_v / v0 = 5 (test_step_is_converged_at_400_hz), far below their standard
+# errors. The cost is one matrix product per step for a whole batch of realisations, so
+# many shorter realisations integrated together give the most record per CPU second.
+
+
+@pytest.mark.slow
+def test_step_is_converged_at_400_hz(monkeypatch):
+    """400 Hz against 1600 Hz on the same track realisations (a fine profile, truncated to
+    each rate's band), at sigma_v / v0 about 5: the step error is far below the Monte Carlo
+    error of the tests that use 400 Hz."""
+    import ayd_ss.comfort.simulate as simulate_module
+    from ayd_ss.excitation.profiles import track_profile
+
+    dx_fine = SPEED / 3.6 / 1600.0
+    fine = {}
+
+    def common_profile(spec, *, length_m, dx, seed):
+        if seed not in fine:
+            length = 1200.0
+            while (p := track_profile(spec, length_m=length, dx=dx_fine, seed=seed)).n % 8:
+                length += 7.0  # a length divisible by every rate ratio
+            fine[seed] = p
+        p = fine[seed]
+        m = round(dx / dx_fine)
+        n = p.n // m
+        assert math.isclose(m * dx_fine, dx) and n * dx >= length_m
+        c = p.coefficients[:n // 2 + 1] / m  # the same polynomial, sampled every m points
+        c[-1] = c[-1].real
+        return replace(p, dx=dx, n=n, coefficients=c)
+
+    monkeypatch.setattr(simulate_module, "track_profile", common_profile)
+    veh = Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, 0.002))
+    coarse, ref = (simulate_nonlinear(veh, SPEED, realisations=2, duration_s=10.0, fs=fs,
+                                      warmup_s=2.0, seed=7) for fs in (400.0, 1600.0))
+    assert max(d.ratio for d in ref.dampers.values()) > 3  # well beyond the knee
+    for p in ("C", "B1", "B2"):
+        assert coarse[p].per_realisation == pytest.approx(ref[p].per_realisation, rel=2e-3)
+    for name, d in ref.dampers.items():
+        assert coarse.dampers[name].rms == pytest.approx(d.rms, rel=2e-3)
+        assert coarse.dampers[name].kurtosis == pytest.approx(d.kurtosis, rel=1e-2)
+
+
 @pytest.mark.slow
 def test_linear_limit_matches_h2_within_monte_carlo_error():
     veh = Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, 1e6))  # v0 -> inf
-    sim = simulate_nonlinear(veh, SPEED, realisations=20, duration_s=200.0, fs=500.0,
-                             batch=10)
+    # 96 x 50 s: a standard error of about 0.35 % of the RMS
+    sim = simulate_nonlinear(veh, SPEED, realisations=96, duration_s=50.0, fs=400.0,
+                             batch=32)
     ref = evaluate(Vehicle(damper=Maxwell(1e7, 5e5)), SPEED)
     for p in ("C", "B1", "B2"):
         se = sim[p].rms_se
@@ -88,7 +134,10 @@ def test_equivalent_linear_against_simulation(v0):
     veh = Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, v0))
     el = equivalent_linear_nmv(veh, SPEED, warn=False)
     # other seeds than the benchmark that made ERROR_TABLE: an independent check of it
-    sim = simulate_nonlinear(veh, SPEED, realisations=8, duration_s=100.0, batch=8, seed=100)
+    # 32 x 25 s (as much record as the 8 x 100 s ERROR_TABLE was measured with): a standard
+    # error of 0.6-0.8 % at C, up to 1.5 % at B2
+    sim = simulate_nonlinear(veh, SPEED, realisations=32, duration_s=25.0, batch=32, seed=100,
+                             fs=400.0)
     info = el.info["equivalent_linear"]
     ratio = max(d["sigma_v_over_v0"] for d in info["dampers"].values())
     assert 0.25 < ratio < 6

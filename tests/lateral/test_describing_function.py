@@ -50,7 +50,10 @@ def test_perturbation_grows_above_and_decays_below_the_predicted_speed():
 @pytest.mark.slow
 @pytest.mark.parametrize("ratio", [2.0, 5.0, 10.0])
 def test_describing_function_within_3_percent_of_the_periodic_orbit(ratio):
-    o = periodic_orbit_speed(LateralVehicle(damper=LAW), ratio * LAW.v0)
+    # 1000 Hz and a 1 km/h bracket: the orbit speed is the same as at 2000 Hz and 0.25 km/h
+    # to within 0.5 km/h (0.15 %), against a 3 % tolerance
+    o = periodic_orbit_speed(LateralVehicle(damper=LAW), ratio * LAW.v0, fs=1000.0,
+                             tol_kmh=1.0)
     assert abs(o.relative_difference) < 0.03
     assert o.cycle in ("one bogie", "both bogies")
 
