@@ -72,7 +72,6 @@ def test_bad_arguments():
 # many shorter realisations integrated together give the most record per CPU second.
 
 
-@pytest.mark.slow
 def test_step_is_converged_at_400_hz(monkeypatch):
     """400 Hz against 1600 Hz on the same track realisations (a fine profile, truncated to
     each rate's band), at sigma_v / v0 about 5: the step error is far below the Monte Carlo
