@@ -44,8 +44,8 @@ import numpy as np
 
 from ..weighting.en12299 import BLOCK_S, N_BLOCKS, _fs, check_record_length
 
-__all__ = ["AccelerationRecord", "MIN_DURATION_S", "TIME_TOLERANCE", "UNITS",
-           "read_acceleration_csv"]
+__all__ = ["AccelerationRecord", "MAX_ACCELERATION", "MIN_DURATION_S", "TIME_TOLERANCE",
+           "UNITS", "read_acceleration_csv"]
 
 MIN_DURATION_S = BLOCK_S * N_BLOCKS
 """Shortest record the standard method accepts: 60 x 5 s = 300 s."""
@@ -53,6 +53,10 @@ TIME_TOLERANCE = 1e-3
 """Largest accepted relative deviation of a time step from the median step."""
 UNITS = {"m/s^2": 1.0, "g": 9.80665, "mm/s^2": 1e-3}
 """Acceleration units that can be declared (``unit=``, ``--unit``) -> factor to m/s^2."""
+MAX_ACCELERATION = 1e4
+"""Largest accepted sample magnitude, m/s^2 (about 1000 g): far above any carbody or
+bogie accelerometer's range, and far below where squaring a sample would overflow (so a
+corrupt sample is named instead of turning the result into NaN)."""
 
 # spellings (after normalisation: lower case, no blanks, superscripts -> ascii) -> unit
 _SPELLINGS = {
@@ -439,6 +443,13 @@ def _read(p, fs, column, declared, time_column, encoding) -> AccelerationRecord:
     check_record_length(a.size, fs, name=f"{p.name}: len(samples)")
     if UNITS[unit] != 1.0:
         a *= UNITS[unit]
+    big = np.flatnonzero(np.abs(a) > MAX_ACCELERATION)
+    if big.size:
+        k = int(big[0])
+        raise ValueError(
+            f"line {_line_of(p, encoding, hline, k)} of {p.name}, column {header[acol]!r}: "
+            f"{a[k] / UNITS[unit]:g} {unit} is not allowed: expected a sample of at most "
+            f"{MAX_ACCELERATION:g} m/s^2 in magnitude (about 1000 g)")
     notes = []
     mean = float(np.mean(a))
     if unit == "m/s^2" and abs(abs(mean) - 1.0) < 0.1:

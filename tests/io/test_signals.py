@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+import warnings
+
 import numpy as np
 import pytest
 
@@ -150,3 +153,29 @@ def test_without_a_time_column_the_errors_suggest_time_column(tmp_path):
     assert rec.fs == pytest.approx(100.0)
     with pytest.raises(ValueError, match=r"^fs=200 Hz is not allowed: the time column"):
         read_acceleration_csv(f, time_column="clock", fs=200.0)
+
+
+@pytest.mark.parametrize("unit,header", [("m/s^2", "accel_z_m_per_s2"), ("g", "accel_z_g")])
+def test_an_absurd_sample_is_named_not_turned_into_nan(tmp_path, unit, header):
+    # squaring 1e300 overflows: the record must be refused at that sample, in one line
+    t = np.arange(300 * 100 + 1) / 100
+    a = 0.1 * np.sin(t)
+    a[500] = 1e300
+    f = _write(tmp_path / "big.csv", f"time_s,{header}", [t, a])
+    with pytest.raises(ValueError, match=rf"^line 502 of big.csv, column '{header}': "
+                                         rf"1e\+300 {re.escape(unit)} is not allowed"):
+        read_acceleration_csv(f, unit=unit)
+
+
+def test_an_absurd_sample_gives_exit_2_and_one_line(tmp_path, capsys):
+    from ayd_ss.cli import main
+
+    t = np.arange(300 * 100 + 1) / 100
+    a = 0.1 * np.sin(t)
+    a[7] = -1e300
+    f = _write(tmp_path / "big.csv", "time_s,accel_z_m_per_s2", [t, a])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no numpy overflow warning leaks
+        assert main(["comfort-from-signal", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "line 9 of big.csv" in err and "Traceback" not in err
