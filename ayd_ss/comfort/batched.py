@@ -58,6 +58,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from .._threads import one_blas_thread
 from .._units import MAX_SPEED_MS
 from .._validation import NumericalAccuracyWarning, UnstableSystemError, positive_int
 from ..dampers import Maxwell
@@ -164,6 +165,7 @@ def _checked(name, x, lo, hi, lo_open, what):
     return x
 
 
+@one_blas_thread  # many small matrices: BLAS threads would only contend
 def batch_variances(speed_ms, k, c, alpha, *, vehicle=None, track="low",
                     weighting="en12299", workers=1, params=None):
     """Weighted variances of flat arrays of configurations (no input checks).
@@ -248,6 +250,7 @@ def _robust(t, k, c, alpha, speed, spec, weighting):
     return out
 
 
+@one_blas_thread  # many small matrices: BLAS threads would only contend
 def nmv_many(
     speed_kmh,
     k=1e7,

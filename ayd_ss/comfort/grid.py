@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._threads import one_blas_thread
 from .._validation import NumericalAccuracyWarning, one_of, positive_int
 from ..dampers import Maxwell
 from ..options import get_options
@@ -75,6 +76,7 @@ def _one_line(exc: BaseException) -> str:
     return f"error: {text}"
 
 
+@one_blas_thread  # many small matrices: BLAS threads would only contend
 def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
                    weightings=("en12299",), workers=1) -> GridVariances:
     """Variances of many Maxwell damper configurations of one vehicle at many speeds.
