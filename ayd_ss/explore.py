@@ -17,11 +17,14 @@ and :func:`ayd_ss.lateral.critical_speed` for the same vehicle; the explorer kee
 
 from __future__ import annotations
 
+import html
 import io
 import math
 import os
+import threading
 import time
-from dataclasses import dataclass
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -38,6 +41,8 @@ __all__ = ["Explorer", "ExplorerResults", "explore"]
 # (ayd-ss stability scans in 2.5 km/h steps; an unstable window narrower than 20 km/h,
 # unusual for hunting, would be missed here and not there).
 CRITICAL_SPEED_STEP_KMH = 20.0
+# Critical speeds kept per (damper, angle), so that going back to a setting is immediate
+_CRITICAL_CACHE_SIZE = 64
 # Frequencies of the Bode plot: 0.1 to 40 Hz
 _F_HZ = np.logspace(-1.0, math.log10(40.0), 120)
 
@@ -57,13 +62,18 @@ class ExplorerResults:
     modal : ModalResult
         :func:`ayd_ss.modal_analysis` of the vehicle.
     critical : CriticalSpeed or None
-        The lateral model's critical speed, or None without lateral data.
+        The lateral model's critical speed; None without lateral data, while its scan runs
+        (see ``critical_pending``) or if the scan failed (the reason is shown).
     f_hz : ndarray
         Frequencies of the Bode plot (Hz).
     magnitude : dict of str to ndarray
         ``|H_w(j 2 pi f)|`` per point, (m/s^2)/m.
     seconds : float
         Wall time of the update (computation and drawing).
+    critical_pending : bool
+        Whether the critical speed is being computed in the background: a change of ``k``,
+        ``c`` or ``alpha`` starts its scan, which does not hold up the update; the result is
+        shown (and put here) when ready, see :meth:`Explorer.wait`.
     """
 
     vehicle: Vehicle
@@ -75,6 +85,12 @@ class ExplorerResults:
     f_hz: np.ndarray
     magnitude: dict
     seconds: float
+    critical_pending: bool = False
+
+
+def _ok(found):
+    """A scan's result as :attr:`ExplorerResults.critical`: None for a failure."""
+    return None if isinstance(found, Exception) else found
 
 
 def _with_damper(base, k: float, c: float) -> DamperModel:
@@ -142,7 +158,11 @@ class Explorer:
         self.stability = w.HTML()
         self.status = w.HTML()
         self._setup_figure(names)
-        self._critical_cache: dict = {}
+        self._critical_cache: dict = {}  # (damper, angle) -> CriticalSpeed or exception
+        self._critical_key = None  # what the widgets ask for
+        self._pending_key, self._pending = None, None  # the last scan started
+        self._lock = threading.Lock()
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="critical-speed")
         self.results: ExplorerResults | None = None
         controls = (self.k, self.c, self.alpha, self.speed, self.track, self.index,
                     self.point)
@@ -167,16 +187,54 @@ class Explorer:
         damper = _with_damper(self._base.damper, self.k.value, self.c.value)
         return replace_vehicle(self._base, damper, self.alpha.value)
 
-    def _critical(self, damper, alpha_deg: float):
-        if self._lateral is None:
-            return None
-        key = (repr(damper), float(alpha_deg))
-        if key not in self._critical_cache:  # a speed, track or index change reuses it
-            from .lateral import LateralVehicle, critical_speed
+    def _scan(self, key, damper, alpha_deg: float) -> None:
+        """The critical-speed scan, run by the background thread: cache the result and show
+        it if the widgets still ask for it."""
+        from .lateral import LateralVehicle, critical_speed
 
+        try:
             lv = LateralVehicle(self._lateral, damper, alpha_deg=alpha_deg)
-            self._critical_cache = {key: critical_speed(lv, step_kmh=CRITICAL_SPEED_STEP_KMH)}
-        return self._critical_cache[key]
+            found = critical_speed(lv, step_kmh=CRITICAL_SPEED_STEP_KMH)
+        except Exception as exc:  # shown in place of the speed, never a plausible number
+            found = exc
+        with self._lock:
+            if len(self._critical_cache) >= _CRITICAL_CACHE_SIZE:
+                self._critical_cache.pop(next(iter(self._critical_cache)))
+            self._critical_cache[key] = found
+            if key == self._critical_key and self.results is not None:
+                self.stability.value = self._stability_html(found)
+                self.results = replace(self.results, critical=_ok(found),
+                                       critical_pending=False)
+
+    def _critical(self, damper, alpha_deg: float):
+        """The cached critical speed (or failure) for this damper and angle, or None after
+        starting its scan in the background. Call with the lock held."""
+        key = (repr(damper), float(alpha_deg))
+        self._critical_key = key
+        if key in self._critical_cache:  # a speed, track or index change reuses it
+            return self._critical_cache[key]
+        if self._pending_key != key:
+            if self._pending is not None:
+                self._pending.cancel()  # not started yet: no longer asked for
+            self._pending_key = key
+            self._pending = self._pool.submit(self._scan, key, damper, alpha_deg)
+        return None
+
+    def wait(self, timeout: float | None = None) -> ExplorerResults:
+        """The results once the background critical-speed scan of the last update is done.
+
+        Parameters
+        ----------
+        timeout : float, optional
+            Seconds to wait at most (``concurrent.futures.TimeoutError`` after).
+
+        Returns
+        -------
+        ExplorerResults
+        """
+        if self._pending is not None:
+            self._pending.result(timeout)
+        return self.results
 
     def update(self) -> ExplorerResults:
         """Recompute and redraw for the widgets' current values."""
@@ -186,50 +244,86 @@ class Explorer:
         ix = RIDE_INDICES[self.index.value]
         res = ride_index(speed, index=ix.name, vehicle=vehicle, track=track)
         modal = modal_analysis(vehicle)
-        critical = self._critical(vehicle.damper, vehicle.alpha_deg)
         model = ComfortModel(vehicle, weighting=ix.weighting)
         H, Hw = model.track_response(2 * np.pi * _F_HZ, model.plant.delays(speed / 3.6))
         names = list(model.point_names)
         magnitude = {n: np.abs(H[:, i] * Hw) for i, n in enumerate(names)}
         self._draw(vehicle, magnitude, modal, ix)
         self.table.value = self._table_html(res, ix)
-        self.stability.value = self._stability_html(critical)
         seconds = time.perf_counter() - t0
         self.status.value = (f"<small>updated in {1e3 * seconds:.0f} ms "
                              f"({len(modal.eigenvalues)} eigenvalues)</small>")
-        self.results = ExplorerResults(vehicle, speed, track, res, modal, critical, _F_HZ,
-                                       magnitude, seconds)
+        with self._lock:  # the scan may finish meanwhile: read its cache once, here
+            found = (None if self._lateral is None
+                     else self._critical(vehicle.damper, vehicle.alpha_deg))
+            pending = self._lateral is not None and found is None
+            self.stability.value = self._stability_html(found, pending)
+            self.results = ExplorerResults(vehicle, speed, track, res, modal, _ok(found),
+                                           _F_HZ, magnitude, seconds, pending)
         return self.results
 
     # -- drawing ---------------------------------------------------------------------------
     def _setup_figure(self, names) -> None:
-        """Axes, labels and one line per point, made once: an update only moves data."""
+        """Axes, labels, legend and one artist per shown thing, made once.
+
+        An update moves the data of these artists and blits them onto a background (axes,
+        ticks, labels, legend) that is rendered only when an axis range changes.
+        """
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure  # no pyplot: the figure is drawn to PNG only
-        from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+        from matplotlib.ticker import FuncFormatter, LogLocator, NullLocator
 
         fig = Figure(figsize=(10, 3.6), dpi=72)
+        FigureCanvasAgg(fig)
         fig.subplots_adjust(left=0.08, right=0.98, bottom=0.14, top=0.9, wspace=0.22)
         ax, px = fig.subplots(1, 2, width_ratios=(1.2, 1.0))
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlim(_F_HZ[0], _F_HZ[-1])
-        # plain tick labels: the default log labels are mathtext, slow to lay out
+        # plain tick labels: the default log labels are mathtext, slow to lay out; no minor
+        # ticks: dozens of tick artists per redraw for little reading help
         ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
         ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.0e}"))
-        ax.xaxis.set_minor_formatter(NullFormatter())
         ax.yaxis.set_major_locator(LogLocator(numticks=6))
-        ax.yaxis.set_minor_formatter(NullFormatter())
+        for axis in (ax.xaxis, ax.yaxis):
+            axis.set_minor_locator(NullLocator())
         ax.set_xlabel("frequency (Hz)")
+        ax.set_ylabel("|weighted accel. / track| ((m/s²)/m)", fontsize=9)
         ax.grid(True, which="major", lw=0.3)
-        self._lines = {n: ax.plot(_F_HZ, np.ones_like(_F_HZ), label=n)[0] for n in names}
-        ax.legend(fontsize=8, loc="lower left")
-        (self._eig,) = px.plot([], [], "x", color="0.45", ms=5)
-        (self._modes,) = px.plot([], [], "o", color="C3", ms=7, mfc="none", mew=1.6)
+        self._lines = {n: ax.plot(_F_HZ, np.ones_like(_F_HZ), label=n, animated=True)[0]
+                       for n in names}
+        legend = ax.legend(fontsize=8, loc="lower left")
+        legend.set_animated(True)  # drawn over the lines, not under them
+        (self._eig,) = px.plot([], [], "x", color="0.45", ms=5, animated=True)
+        (self._modes,) = px.plot([], [], "o", color="C3", ms=7, mfc="none", mew=1.6,
+                                 animated=True)
         px.axvline(0.0, color="0.6", lw=0.8)
         px.set_xlabel("Re λ (1/s)")
         px.set_ylabel("Im λ / 2π (Hz)")
-        self._labels: list = []
-        self._fig, self._bode, self._poles = fig, ax, px
+        ax.set_title(" ", fontsize=10)
+        px.set_title(" ", fontsize=10)
+        self._fig, self._bode, self._poles, self._legend = fig, ax, px, legend
+        self._label_pool: list = []  # one annotation per carbody mode, re-used
+        self._labels: list = []  # those shown by the last update
+        self._background = None  # the rendered axes, ticks and labels (None: to render)
+
+    def _mode_labels(self, n: int) -> list:
+        """``n`` annotations of the pole map, made the first time they are needed."""
+        while len(self._label_pool) < n:
+            i = len(self._label_pool)
+            self._label_pool.append(self._poles.annotate(
+                "", (0.0, 0.0), xytext=(-6, 4 if i % 2 == 0 else -12),  # neighbours: above,
+                textcoords="offset points", fontsize=8, ha="right",   # below
+                animated=True))
+        for t in self._label_pool[n:]:
+            t.set_visible(False)
+        return self._label_pool[:n]
+
+    @staticmethod
+    def _keep(lo: float, hi: float, need_lo: float, need_hi: float, slack: float) -> bool:
+        """Whether the range [lo, hi] shows [need_lo, need_hi] without being ``slack`` times
+        too wide: axis ranges stay put (no background redraw) while the data fit them."""
+        return lo <= need_lo and need_hi <= hi and (hi - lo) <= slack * (need_hi - need_lo)
 
     def _draw(self, vehicle, magnitude, modal, ix) -> None:
         ax, px = self._bode, self._poles
@@ -237,33 +331,61 @@ class Explorer:
         for n, line in self._lines.items():
             line.set_ydata(magnitude[n])
             line.set_visible(n in shown)
-        peak = max(magnitude[n].max() for n in shown)
-        floor = min(magnitude[n].min() for n in shown)
-        ax.set_ylim(max(floor, peak * 1e-4) / 1.5, peak * 1.5)
-        ax.set_ylabel(f"|{ix.weighting}-weighted accel. / track| ((m/s²)/m)", fontsize=9)
-        ax.set_title(f"weighted acceleration at {self.speed.value:g} km/h", fontsize=10)
+        # the range covers every point, so that the point selector does not rescale
+        peak = max(float(m.max()) for m in magnitude.values())
+        floor = max(min(float(m.min()) for m in magnitude.values()), peak * 1e-4)
+        lo, hi = ax.get_ylim()
+        log = np.log10
+        stale = self._background is None
+        if stale or not self._keep(log(lo), log(hi), log(floor), log(peak), 2.0):
+            ax.set_ylim(floor / 1.5, peak * 3.0)
+            stale = True
+        ax.set_title(f"{ix.weighting}-weighted acceleration at {self.speed.value:g} km/h",
+                     fontsize=10)
         lam = np.asarray(modal.eigenvalues)
         up = lam[(lam.imag >= 0) & (np.abs(lam) < 2 * np.pi * 40.0)]
         self._eig.set_data(up.real, up.imag / (2 * np.pi))
         modes = list(modal.modes.items())
-        ev = np.array([m.eigenvalue for _, m in modes])
+        ev = np.array([m.eigenvalue for _, m in modes], dtype=complex)
         self._modes.set_data(ev.real, ev.imag / (2 * np.pi))
-        for t in self._labels:
-            t.remove()
-        self._labels = [
-            px.annotate(f"{name} {m.frequency_hz:.2f} Hz, ζ={m.damping_ratio:.3f}",
-                        (m.eigenvalue.real, m.eigenvalue.imag / (2 * np.pi)),
-                        xytext=(-6, 4 if i % 2 == 0 else -12),  # neighbours: above, below
-                        textcoords="offset points", fontsize=8, ha="right")
-            for i, (name, m) in enumerate(modes)]
-        re_min = min(float(up.real.min()), float(ev.real.min()))
-        px.set_xlim(1.15 * re_min, -0.12 * re_min)
-        px.set_ylim(0.0, 1.15 * float(up.imag.max()) / (2 * np.pi))
+        self._labels = self._mode_labels(len(modes))
+        for t, (name, m) in zip(self._labels, modes):
+            t.xy = (m.eigenvalue.real, m.eigenvalue.imag / (2 * np.pi))
+            t.set_text(f"{name} {m.frequency_hz:.2f} Hz, ζ={m.damping_ratio:.3f}")
+            t.set_visible(True)
+        re_min = min(float(up.real.min()), float(ev.real.min(initial=0.0)))
+        im_max = float(up.imag.max()) / (2 * np.pi)
+        (x0, x1), (y0, y1) = px.get_xlim(), px.get_ylim()
+        if (stale or not self._keep(x0, x1, 1.15 * re_min, -0.12 * re_min, 2.0)
+                or not self._keep(y0, y1, 0.0, 1.15 * im_max, 2.0)):
+            px.set_xlim(1.3 * re_min, -0.12 * re_min)
+            px.set_ylim(0.0, 1.25 * im_max)
+            stale = True
         px.set_title(f"poles, k={self.k.value:.3g} N/m, c={self.c.value:.3g} N s/m, "
                      f"α={vehicle.alpha_deg:g}°", fontsize=10)
+        self.figure.value = self._render(stale)
+
+    def _render(self, background: bool) -> bytes:
+        """The figure as PNG: the background redrawn if ``background``, else re-used, and
+        the moving artists drawn over it."""
+        canvas = self._fig.canvas
+        if background or self._background is None:
+            canvas.draw()  # every artist but the animated ones
+            self._background = canvas.copy_from_bbox(self._fig.bbox)
+        else:
+            canvas.restore_region(self._background)
+        moving = [*self._lines.values(), self._legend, self._eig, self._modes, *self._labels,
+                  self._bode.title, self._poles.title]
+        for artist in moving:
+            if artist.get_visible():
+                self._fig.draw_artist(artist)
+        from PIL import Image
+
         buf = io.BytesIO()
-        self._fig.savefig(buf, format="png")
-        self.figure.value = buf.getvalue()
+        # fast zlib level: the PNG is a few tens of kB either way
+        Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw",
+                         "RGBA", 0, 1).save(buf, format="png", compress_level=1)
+        return buf.getvalue()
 
     def _table_html(self, res, ix) -> str:
         from ._html import html_table
@@ -276,9 +398,13 @@ class Explorer:
                               "comfort"], rows))
 
     @staticmethod
-    def _stability_html(critical) -> str:
+    def _stability_html(critical, pending: bool = False) -> str:
+        if pending:
+            return "<i>critical speed: computing…</i>"
         if critical is None:
             return "<i>no lateral data: no critical speed</i>"
+        if isinstance(critical, Exception):
+            return f"critical speed: <b>not found</b> ({html.escape(str(critical))})"
         if critical.critical_speed_kmh is None:
             return (f"critical speed: <b>stable up to {critical.max_speed_kmh:g} km/h</b>")
         return (f"critical speed: <b>{critical.critical_speed_kmh:.1f} km/h</b> "

@@ -126,6 +126,8 @@ def test_critical_speed_equals_the_lateral_model(ex):
     ref = critical_speed(LateralVehicle(damper=Maxwell(ex.k.value, ex.c.value), alpha_deg=20.0),
                          step_kmh=CRITICAL_SPEED_STEP_KMH)
     assert ref.critical_speed_kmh is not None
+    assert ex.wait(timeout=60).critical == ref  # the scan runs in the background
+    assert not ex.results.critical_pending
     shown = re.search(r"([\d.]+) km/h", ex.stability.value)
     assert float(shown.group(1)) == pytest.approx(ref.critical_speed_kmh, abs=0.05)
     # a speed change keeps the (speed-independent) critical speed
@@ -146,15 +148,18 @@ def test_a_vehicle_file_with_lateral_data(tmp_path):
 
     text = data_path("vehicles/reference.toml").read_text(encoding="utf-8")
     path = tmp_path / "car.toml"
-    path.write_text(text + "\n[lateral]\nconicity = 0.3\n", encoding="utf-8")
+    assert "\nconicity = 0.15 " in text  # the template's [lateral] table: change one value
+    path.write_text(text.replace("\nconicity = 0.15 ", "\nconicity = 0.3 "), encoding="utf-8")
     e = explore(path)
     ref = critical_speed(LateralVehicle(LateralParameters(conicity=0.3),
                                         damper=Maxwell(e.k.value, e.c.value),
                                         alpha_deg=e.alpha.value),
                          step_kmh=CRITICAL_SPEED_STEP_KMH)
-    assert e.results.critical == ref
+    assert e.wait(timeout=60).critical == ref
     # without a [lateral] table: the comfort parts only
-    assert "no lateral data" in explore("manchester").stability.value
+    bare = tmp_path / "bare.toml"
+    bare.write_text(text[:text.index("\n[lateral]")] + "\n", encoding="utf-8")
+    assert "no lateral data" in explore(bare).stability.value
 
 
 @pytest.mark.parametrize("kwargs, name", [({"track": "medium"}, "track"),
