@@ -293,19 +293,22 @@ class Explorer:
         self._lines = {n: ax.plot(_F_HZ, np.ones_like(_F_HZ), label=n, animated=True)[0]
                        for n in names}
         legend = ax.legend(fontsize=8, loc="lower left")
-        legend.set_animated(True)  # drawn over the lines, not under them
+        legend.set_animated(True)
         (self._eig,) = px.plot([], [], "x", color="0.45", ms=5, animated=True)
         (self._modes,) = px.plot([], [], "o", color="C3", ms=7, mfc="none", mew=1.6,
                                  animated=True)
         px.axvline(0.0, color="0.6", lw=0.8)
         px.set_xlabel("Re λ (1/s)")
         px.set_ylabel("Im λ / 2π (Hz)")
-        ax.set_title(" ", fontsize=10)
-        px.set_title(" ", fontsize=10)
+        for a in (ax, px):  # the titles change with the sliders: drawn with the data; a
+            # fixed height spares the layout of every tick label at each redraw
+            a.set_title(" ", fontsize=10, y=1.01).set_animated(True)
         self._fig, self._bode, self._poles, self._legend = fig, ax, px, legend
         self._label_pool: list = []  # one annotation per carbody mode, re-used
         self._labels: list = []  # those shown by the last update
-        self._background = None  # the rendered axes, ticks and labels (None: to render)
+        self._background = None  # per panel, the pixels of the axes, ticks and labels
+        self._poles_key = None  # the damper and angle the pole map shows
+        self._boxes = self._blank = None  # the panels' pixel boxes; their blank pixels
 
     def _mode_labels(self, n: int) -> list:
         """``n`` annotations of the pole map, made the first time they are needed."""
@@ -314,34 +317,37 @@ class Explorer:
             self._label_pool.append(self._poles.annotate(
                 "", (0.0, 0.0), xytext=(-6, 4 if i % 2 == 0 else -12),  # neighbours: above,
                 textcoords="offset points", fontsize=8, ha="right",   # below
-                animated=True))
+                animated=True, clip_on=True))
         for t in self._label_pool[n:]:
             t.set_visible(False)
         return self._label_pool[:n]
 
-    @staticmethod
-    def _keep(lo: float, hi: float, need_lo: float, need_hi: float, slack: float) -> bool:
-        """Whether the range [lo, hi] shows [need_lo, need_hi] without being ``slack`` times
-        too wide: axis ranges stay put (no background redraw) while the data fit them."""
-        return lo <= need_lo and need_hi <= hi and (hi - lo) <= slack * (need_hi - need_lo)
-
     def _draw(self, vehicle, magnitude, modal, ix) -> None:
-        ax, px = self._bode, self._poles
+        ax = self._bode
         shown = [n for n in magnitude if self.point.value in ("all", n)]
         for n, line in self._lines.items():
             line.set_ydata(magnitude[n])
             line.set_visible(n in shown)
-        # the range covers every point, so that the point selector does not rescale
+        # the range covers every point, so that the point selector does not rescale; it is
+        # kept while the peak stays within it by less than 30 times (no background redraw)
         peak = max(float(m.max()) for m in magnitude.values())
         floor = max(min(float(m.min()) for m in magnitude.values()), peak * 1e-4)
-        lo, hi = ax.get_ylim()
-        log = np.log10
-        stale = self._background is None
-        if stale or not self._keep(log(lo), log(hi), log(floor), log(peak), 2.0):
+        hi = ax.get_ylim()[1]
+        bode_range = self._background is None or not hi / 30.0 <= peak <= hi / 1.1
+        if bode_range:
             ax.set_ylim(floor / 1.5, peak * 3.0)
-            stale = True
         ax.set_title(f"{ix.weighting}-weighted acceleration at {self.speed.value:g} km/h",
                      fontsize=10)
+        # the pole map depends on the damper and the angle only: redrawn when they change
+        poles_key = (repr(vehicle.damper), vehicle.alpha_deg)
+        poles = self._background is None or poles_key != self._poles_key
+        poles_range = poles and self._set_poles(vehicle, modal)
+        self._poles_key = poles_key
+        self.figure.value = self._render(ranges=(bode_range, poles_range), poles=poles)
+
+    def _set_poles(self, vehicle, modal) -> bool:
+        """Move the pole map's markers and labels; True if its axis range had to change."""
+        px = self._poles
         lam = np.asarray(modal.eigenvalues)
         up = lam[(lam.imag >= 0) & (np.abs(lam) < 2 * np.pi * 40.0)]
         self._eig.set_data(up.real, up.imag / (2 * np.pi))
@@ -353,39 +359,91 @@ class Explorer:
             t.xy = (m.eigenvalue.real, m.eigenvalue.imag / (2 * np.pi))
             t.set_text(f"{name} {m.frequency_hz:.2f} Hz, ζ={m.damping_ratio:.3f}")
             t.set_visible(True)
-        re_min = min(float(up.real.min()), float(ev.real.min(initial=0.0)))
-        im_max = float(up.imag.max()) / (2 * np.pi)
-        (x0, x1), (y0, y1) = px.get_xlim(), px.get_ylim()
-        if (stale or not self._keep(x0, x1, 1.15 * re_min, -0.12 * re_min, 2.0)
-                or not self._keep(y0, y1, 0.0, 1.15 * im_max, 2.0)):
-            px.set_xlim(1.3 * re_min, -0.12 * re_min)
-            px.set_ylim(0.0, 1.25 * im_max)
-            stale = True
         px.set_title(f"poles, k={self.k.value:.3g} N/m, c={self.c.value:.3g} N s/m, "
                      f"α={vehicle.alpha_deg:g}°", fontsize=10)
-        self.figure.value = self._render(stale)
+        re_min = min(float(up.real.min()), float(ev.real.min(initial=0.0)))
+        im_max = float(up.imag.max()) / (2 * np.pi)
+        (x0, x1), y1 = px.get_xlim(), px.get_ylim()[1]
+        if (self._background is not None and self._keep(x1 - x0, -1.15 * re_min)
+                and x0 <= 1.15 * re_min and self._keep(y1, 1.15 * im_max)):
+            return False
+        # with room: the damper's real pole (-k/c) moves far with the sliders
+        px.set_xlim(1.6 * re_min, -0.12 * 1.6 * re_min)
+        px.set_ylim(0.0, 1.4 * im_max)
+        return True
 
-    def _render(self, background: bool) -> bytes:
-        """The figure as PNG: the background redrawn if ``background``, else re-used, and
-        the moving artists drawn over it."""
-        canvas = self._fig.canvas
-        if background or self._background is None:
-            canvas.draw()  # every artist but the animated ones
-            self._background = canvas.copy_from_bbox(self._fig.bbox)
-        else:
-            canvas.restore_region(self._background)
-        moving = [*self._lines.values(), self._legend, self._eig, self._modes, *self._labels,
-                  self._bode.title, self._poles.title]
-        for artist in moving:
-            if artist.get_visible():
-                self._fig.draw_artist(artist)
+    @staticmethod
+    def _keep(width: float, needed: float) -> bool:
+        """Whether an axis ``width`` shows the ``needed`` one, at most 5 times over: a range
+        is kept while the data fit it, as its change redraws the background."""
+        return needed <= width <= 5.0 * needed
+
+    def _render(self, *, ranges=(False, False), poles: bool = True) -> bytes:
+        """The figure as PNG.
+
+        The background of each panel (its axes, ticks and labels: every artist not
+        animated) is rendered when its axis range changed (``ranges``: Bode, pole map) and
+        its pixels kept; an update restores them and draws the moving artists over them,
+        on the pole map only if ``poles``, its data having changed.
+        """
         from PIL import Image
 
+        fig, canvas = self._fig, self._fig.canvas
+        if self._background is None or (any(ranges) and self._boxes is None):
+            self._first_render()
+            poles = True
+        else:
+            for i, axes in enumerate((self._bode, self._poles)):
+                if ranges[i]:  # this panel's background alone, over a blank one
+                    canvas.restore_region(self._blank[i])
+                    fig.draw_artist(axes)
+                    self._background[i] = canvas.copy_from_bbox(self._boxes[i])
+            poles |= ranges[1]
+        canvas.restore_region(self._background[0])
+        for line in self._lines.values():
+            if line.get_visible():
+                fig.draw_artist(line)
+        fig.draw_artist(self._legend)  # over the lines
+        fig.draw_artist(self._bode.title)
+        if poles:
+            canvas.restore_region(self._background[1])
+            for artist in (self._eig, self._modes, *self._labels, self._poles.title):
+                fig.draw_artist(artist)
         buf = io.BytesIO()
-        # fast zlib level: the PNG is a few tens of kB either way
+        # opaque figure: RGB, and a fast zlib level (the PNG is a few tens of kB either way)
         Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw",
-                         "RGBA", 0, 1).save(buf, format="png", compress_level=1)
+                         "RGBA", 0, 1).convert("RGB").save(buf, format="png",
+                                                           compress_level=1)
         return buf.getvalue()
+
+    def _first_render(self) -> None:
+        """Render the whole figure; keep each panel's pixels, blank and drawn."""
+        fig, canvas = self._fig, self._fig.canvas
+        for a in fig.axes:
+            a.set_visible(False)
+        canvas.draw()
+        for a in fig.axes:
+            a.set_visible(True)
+        self._boxes = self._panel_boxes(canvas.get_renderer())
+        boxes = self._boxes or [fig.bbox, fig.bbox]  # no split: both are the whole figure
+        self._blank = [canvas.copy_from_bbox(b) for b in boxes]
+        canvas.draw()
+        self._background = [canvas.copy_from_bbox(b) for b in boxes]
+
+    def _panel_boxes(self, renderer) -> list | None:
+        """The pixel boxes of the two panels (each axes with its ticks and labels, up to the
+        figure's top for its title), split between them; None if they do not separate."""
+        from matplotlib.transforms import Bbox
+
+        left = Bbox.union([self._bode.get_window_extent(),
+                           self._bode.xaxis.get_tightbbox(renderer)])
+        right = Bbox.union([self._poles.get_window_extent(),
+                            self._poles.yaxis.get_tightbbox(renderer)])
+        if left.x1 + 2 >= right.x0 - 2:
+            return None
+        mid = 0.5 * (left.x1 + right.x0)
+        w, h = self._fig.bbox.x1, self._fig.bbox.y1
+        return [Bbox([[0, 0], [mid, h]]), Bbox([[mid, 0], [w, h]])]
 
     def _table_html(self, res, ix) -> str:
         from ._html import html_table

@@ -1,11 +1,19 @@
-"""Time one update of the Jupyter explorer (ayd_ss.explore), widget by widget.
+"""Time one update of the Jupyter explorer (ayd_ss.explore), control by control.
 
     python benchmarks/bench_explore.py [--repeat N]
 
-Each update recomputes the ride index, the modal analysis, the Bode magnitude and (when the
-damper or the angle changed) the critical speed, and redraws the figure to PNG. The target
-is under 150 ms per update on the 2-core machine. Prints the median and the worst wall time
-per control, and the CPU time (which a loaded machine inflates less than the wall time).
+An update is the whole reaction to a widget's new value, as in a notebook: the ride index,
+the modal analysis and the Bode magnitude recomputed, the figure redrawn and encoded to PNG
+and the HTML widgets written (what is left is the browser showing them). A change of ``k``,
+``c`` or ``alpha`` also starts the critical-speed scan in a background thread; the update
+does not wait for it, and its time until the critical speed is shown is printed apart. The
+benchmark waits for that scan before the next move, as a person reading the result would.
+
+The target is under 150 ms per update on the 2-core machine. The machine may be shared:
+the wall time is then inflated, so the CPU time of the updating thread is printed beside it
+(and the load average). ``redraws`` counts the full redraws of the figure's background
+(axes, ticks, labels: when an axis range has to change); the other updates blit the moving
+artists onto the kept background.
 """
 
 from __future__ import annotations
@@ -34,25 +42,49 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=2, help="passes over the moves (default 2)")
     args = ap.parse_args()
+    load0 = os.getloadavg()[0]
     t0 = time.perf_counter()
     ex = explore()
-    print(f"explore() first display: {1e3 * (time.perf_counter() - t0):.0f} ms")
-    print(f"{'control':<8}{'n':>4}{'median (ms)':>13}{'max (ms)':>10}{'cpu median (ms)':>17}")
-    every = []
+    ex.wait()
+    print(f"explore() first display, critical speed included: "
+          f"{1e3 * (time.perf_counter() - t0):.0f} ms")
+    canvas = ex._fig.canvas
+    draw, redraws = canvas.draw, [0]
+
+    def counting_draw(*a, **kw):
+        redraws[0] += 1
+        return draw(*a, **kw)
+
+    canvas.draw = counting_draw
+    print(f"{'control':<8}{'n':>4}{'wall median':>13}{'wall max':>10}{'cpu median':>12}"
+          f"{'cpu max':>9}{'redraws':>9}{'critical shown':>16}")
+    print(f"{'':<12}{'(ms)':>13}{'(ms)':>10}{'(ms)':>12}{'(ms)':>9}{'':>9}"
+          f"{'(wall ms)':>16}")
+    every_wall, every_cpu = [], []
     for name, values in MOVES.items():
-        wall, cpu = [], []
+        wall, cpu, critical = [], [], []
+        redraws[0] = 0
         for _ in range(args.repeat):
             for v in values:
-                c0 = time.process_time()
+                c0 = time.thread_time()  # this thread: not the background scan
                 w0 = time.perf_counter()
                 getattr(ex, name).value = v
-                wall.append(1e3 * (time.perf_counter() - w0))
-                cpu.append(1e3 * (time.process_time() - c0))
-        every += wall
+                w1 = time.perf_counter()
+                cpu.append(1e3 * (time.thread_time() - c0))
+                wall.append(1e3 * (w1 - w0))
+                if ex.results.critical_pending:
+                    ex.wait()
+                    critical.append(1e3 * (time.perf_counter() - w0))
+        every_wall += wall
+        every_cpu += cpu
+        shown = f"{statistics.median(critical):.0f}" if critical else "-"
         print(f"{name:<8}{len(wall):>4}{statistics.median(wall):>13.1f}{max(wall):>10.1f}"
-              f"{statistics.median(cpu):>17.1f}")
-    print(f"all updates: median {statistics.median(every):.1f} ms, max {max(every):.1f} ms "
-          f"(target < 150 ms); load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
+              f"{statistics.median(cpu):>12.1f}{max(cpu):>9.1f}{redraws[0]:>9}{shown:>16}")
+    print(f"all {len(every_wall)} updates: wall median {statistics.median(every_wall):.1f} ms, "
+          f"max {max(every_wall):.1f} ms; cpu median {statistics.median(every_cpu):.1f} ms, "
+          f"max {max(every_cpu):.1f} ms (target < 150 ms)")
+    print(f"load average {load0:.1f} at the start, {os.getloadavg()[0]:.1f} at the end, on "
+          f"{os.cpu_count()} CPUs")
 
 
 if __name__ == "__main__":

@@ -169,3 +169,57 @@ def test_a_vehicle_file_with_lateral_data(tmp_path):
 def test_bad_arguments_are_named(kwargs, name):
     with pytest.raises(ValueError, match=name):
         explore(**kwargs)
+
+
+def _artists(fig) -> list:
+    """The figure's axes and every line, text, legend and collection they hold."""
+    out = []
+    for ax in fig.axes:
+        out += [ax, ax.title, ax.get_legend(), *ax.lines, *ax.texts, *ax.collections,
+                *ax.patches]
+    return out
+
+
+def _pixels(png: bytes) -> np.ndarray:
+    import io
+
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=np.int16)
+
+
+def test_an_update_moves_the_same_artists():
+    # every control, twice over: the figure keeps its axes, lines, texts and legend (an
+    # update moves their data), and the pixels shown equal a full redraw of the figure
+    e = explore(lateral=None)
+    fig = e._fig
+    before = [id(a) for a in _artists(fig)]
+    moves = {"speed": [200.0, 350.0], "k": [5e6, 4e7], "c": [2e5, 1.5e6],
+             "alpha": [5.0, 40.0], "track": ["high", "low"], "index": ["wz", "nmv"],
+             "point": ["B1", "all"]}
+    for _ in range(2):
+        for name, values in moves.items():
+            for v in values:
+                getattr(e, name).value = v
+                assert [id(a) for a in _artists(fig)] == before, name
+                assert len(fig.axes) == 2
+    labels = [t.get_text() for t in e._labels]
+    assert len(labels) == len(e.results.modal.modes)
+    shown = _pixels(e.figure.value)
+    e._background = None  # forget the kept pixels: render everything anew
+    full = _pixels(e._render())
+    assert shown.shape == full.shape
+    assert np.abs(shown - full).max() <= 8, "stale or missing pixels after the updates"
+
+
+def test_a_speed_change_keeps_the_background():
+    # the pole map and the axes do not depend on the speed: only the curves are redrawn
+    e = explore(lateral=None)
+    kept = list(e._background)
+    calls = []
+    draw = e._fig.canvas.draw
+    e._fig.canvas.draw = lambda *a, **k: (calls.append(1), draw(*a, **k))
+    e.speed.value = 280.0
+    e.speed.value = 320.0
+    assert calls == []
+    assert all(a is b for a, b in zip(e._background, kept))
