@@ -10,6 +10,12 @@ the output point. Every change updates
 * the comfort table (the chosen ride index at every point, :func:`ayd_ss.ride_index`),
 * where the vehicle has lateral data, the critical (hunting) speed.
 
+The figure keeps its artists: an update moves their data and draws them over the kept
+pixels of the axes, which are redrawn only when an axis range has to change (a range is
+kept while the data fit it). The critical speed, a scan over the speed, is computed in a
+background thread when ``k``, ``c`` or ``alpha`` change, so that the sliders answer at
+once; it is shown when ready (:meth:`Explorer.wait` waits for it).
+
 The numbers shown are those of :func:`ayd_ss.ride_index`, :func:`ayd_ss.modal_analysis`
 and :func:`ayd_ss.lateral.critical_speed` for the same vehicle; the explorer keeps them in
 :attr:`Explorer.results`. It needs ``ipywidgets`` (``pip install -e ".[notebook]"``).
@@ -116,7 +122,8 @@ class Explorer:
     table, stability, status : ipywidgets.HTML
         The comfort table, the critical speed and the update's timing.
     results : ExplorerResults
-        The numbers of the last update.
+        The numbers of the last update (its critical speed filled in when its background
+        scan is done, see :meth:`wait`).
     widget : ipywidgets.VBox
         The whole explorer (what a notebook displays).
     """
@@ -368,15 +375,15 @@ class Explorer:
                 and x0 <= 1.15 * re_min and self._keep(y1, 1.15 * im_max)):
             return False
         # with room: the damper's real pole (-k/c) moves far with the sliders
-        px.set_xlim(1.6 * re_min, -0.12 * 1.6 * re_min)
-        px.set_ylim(0.0, 1.4 * im_max)
+        px.set_xlim(2.0 * re_min, -0.12 * 2.0 * re_min)
+        px.set_ylim(0.0, 1.6 * im_max)
         return True
 
     @staticmethod
     def _keep(width: float, needed: float) -> bool:
-        """Whether an axis ``width`` shows the ``needed`` one, at most 5 times over: a range
+        """Whether an axis ``width`` shows the ``needed`` one, at most 6 times over: a range
         is kept while the data fit it, as its change redraws the background."""
-        return needed <= width <= 5.0 * needed
+        return needed <= width <= 6.0 * needed
 
     def _render(self, *, ranges=(False, False), poles: bool = True) -> bytes:
         """The figure as PNG.

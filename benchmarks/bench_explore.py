@@ -11,9 +11,9 @@ benchmark waits for that scan before the next move, as a person reading the resu
 
 The target is under 150 ms per update on the 2-core machine. The machine may be shared:
 the wall time is then inflated, so the CPU time of the updating thread is printed beside it
-(and the load average). ``redraws`` counts the full redraws of the figure's background
-(axes, ticks, labels: when an axis range has to change); the other updates blit the moving
-artists onto the kept background.
+(and the load average). ``redraws`` counts the redraws of a panel's background (axes,
+ticks, labels: when its axis range has to change); the other updates draw the moving
+artists over the kept background.
 """
 
 from __future__ import annotations
@@ -48,14 +48,14 @@ def main() -> None:
     ex.wait()
     print(f"explore() first display, critical speed included: "
           f"{1e3 * (time.perf_counter() - t0):.0f} ms")
-    canvas = ex._fig.canvas
-    draw, redraws = canvas.draw, [0]
+    fig = ex._fig
+    draw_artist, redraws = fig.draw_artist, [0]
 
-    def counting_draw(*a, **kw):
-        redraws[0] += 1
-        return draw(*a, **kw)
+    def counting_draw_artist(artist):  # a panel's background is its axes drawn anew
+        redraws[0] += artist in fig.axes
+        return draw_artist(artist)
 
-    canvas.draw = counting_draw
+    fig.draw_artist = counting_draw_artist
     print(f"{'control':<8}{'n':>4}{'wall median':>13}{'wall max':>10}{'cpu median':>12}"
           f"{'cpu max':>9}{'redraws':>9}{'critical shown':>16}")
     print(f"{'':<12}{'(ms)':>13}{'(ms)':>10}{'(ms)':>12}{'(ms)':>9}{'':>9}"

@@ -223,3 +223,38 @@ def test_a_speed_change_keeps_the_background():
     e.speed.value = 320.0
     assert calls == []
     assert all(a is b for a, b in zip(e._background, kept))
+
+
+def test_the_critical_speed_does_not_hold_up_an_update(monkeypatch):
+    # a scan that cannot finish until released: the update returns without it, says it is
+    # being computed, and the result is shown (and kept in the results) once ready
+    import threading
+
+    import ayd_ss.lateral
+
+    release, started = threading.Event(), threading.Event()
+    real = ayd_ss.lateral.critical_speed
+
+    def slow(vehicle, **kwargs):
+        started.set()
+        assert release.wait(timeout=60)
+        return real(vehicle, **kwargs)
+
+    e = explore()
+    e.wait(timeout=60)
+    monkeypatch.setattr(ayd_ss.lateral, "critical_speed", slow)
+    e.alpha.value = 25.0
+    assert started.wait(timeout=60)
+    assert e.results.critical_pending and e.results.critical is None
+    assert "computing" in e.stability.value
+    e.speed.value = 220.0  # other updates go on meanwhile, the table with them
+    assert e.results.critical_pending
+    assert float(table_rows(e.table.value)["C"][0]) == pytest.approx(
+        nmv(220.0, k=e.k.value, c=e.c.value, alpha_deg=25.0)["C"].nmv, abs=5e-4)
+    release.set()
+    ref = real(LateralVehicle(damper=Maxwell(e.k.value, e.c.value), alpha_deg=25.0),
+               step_kmh=CRITICAL_SPEED_STEP_KMH)
+    res = e.wait(timeout=60)
+    assert not res.critical_pending and res.critical == ref
+    assert res.speed_kmh == 220.0  # the results of the last update, completed
+    assert "computing" not in e.stability.value
