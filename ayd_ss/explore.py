@@ -299,8 +299,8 @@ class Explorer:
         ax.grid(True, which="major", lw=0.3)
         self._lines = {n: ax.plot(_F_HZ, np.ones_like(_F_HZ), label=n, animated=True)[0]
                        for n in names}
-        legend = ax.legend(fontsize=8, loc="lower left")
-        legend.set_animated(True)
+        # in the background, upper left: the weighted acceleration is small at low frequency
+        legend = ax.legend(fontsize=8, loc="upper left")
         (self._eig,) = px.plot([], [], "x", color="0.45", ms=5, animated=True)
         (self._modes,) = px.plot([], [], "o", color="C3", ms=7, mfc="none", mew=1.6,
                                  animated=True)
@@ -410,7 +410,6 @@ class Explorer:
         for line in self._lines.values():
             if line.get_visible():
                 fig.draw_artist(line)
-        fig.draw_artist(self._legend)  # over the lines
         fig.draw_artist(self._bode.title)
         if poles:
             canvas.restore_region(self._background[1])
