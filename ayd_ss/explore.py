@@ -10,6 +10,12 @@ the output point. Every change updates
 * the comfort table (the chosen ride index at every point, :func:`ayd_ss.ride_index`),
 * where the vehicle has lateral data, the critical (hunting) speed.
 
+The figure keeps its artists: an update moves their data and draws them over the kept
+pixels of the axes, which are redrawn only when an axis range has to change (a range is
+kept while the data fit it). The critical speed, a scan over the speed, is computed in a
+background thread when ``k``, ``c`` or ``alpha`` change, so that the sliders answer at
+once; it is shown when ready (:meth:`Explorer.wait` waits for it).
+
 The numbers shown are those of :func:`ayd_ss.ride_index`, :func:`ayd_ss.modal_analysis`
 and :func:`ayd_ss.lateral.critical_speed` for the same vehicle; the explorer keeps them in
 :attr:`Explorer.results`. It needs ``ipywidgets`` (``pip install -e ".[notebook]"``).
@@ -17,11 +23,14 @@ and :func:`ayd_ss.lateral.critical_speed` for the same vehicle; the explorer kee
 
 from __future__ import annotations
 
+import html
 import io
 import math
 import os
+import threading
 import time
-from dataclasses import dataclass
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -38,6 +47,8 @@ __all__ = ["Explorer", "ExplorerResults", "explore"]
 # (ayd-ss stability scans in 2.5 km/h steps; an unstable window narrower than 20 km/h,
 # unusual for hunting, would be missed here and not there).
 CRITICAL_SPEED_STEP_KMH = 20.0
+# Critical speeds kept per (damper, angle), so that going back to a setting is immediate
+_CRITICAL_CACHE_SIZE = 64
 # Frequencies of the Bode plot: 0.1 to 40 Hz
 _F_HZ = np.logspace(-1.0, math.log10(40.0), 120)
 
@@ -57,13 +68,18 @@ class ExplorerResults:
     modal : ModalResult
         :func:`ayd_ss.modal_analysis` of the vehicle.
     critical : CriticalSpeed or None
-        The lateral model's critical speed, or None without lateral data.
+        The lateral model's critical speed; None without lateral data, while its scan runs
+        (see ``critical_pending``) or if the scan failed (the reason is shown).
     f_hz : ndarray
         Frequencies of the Bode plot (Hz).
     magnitude : dict of str to ndarray
         ``|H_w(j 2 pi f)|`` per point, (m/s^2)/m.
     seconds : float
         Wall time of the update (computation and drawing).
+    critical_pending : bool
+        Whether the critical speed is being computed in the background: a change of ``k``,
+        ``c`` or ``alpha`` starts its scan, which does not hold up the update; the result is
+        shown (and put here) when ready, see :meth:`Explorer.wait`.
     """
 
     vehicle: Vehicle
@@ -75,6 +91,12 @@ class ExplorerResults:
     f_hz: np.ndarray
     magnitude: dict
     seconds: float
+    critical_pending: bool = False
+
+
+def _ok(found):
+    """A scan's result as :attr:`ExplorerResults.critical`: None for a failure."""
+    return None if isinstance(found, Exception) else found
 
 
 def _with_damper(base, k: float, c: float) -> DamperModel:
@@ -100,7 +122,8 @@ class Explorer:
     table, stability, status : ipywidgets.HTML
         The comfort table, the critical speed and the update's timing.
     results : ExplorerResults
-        The numbers of the last update.
+        The numbers of the last update (its critical speed filled in when its background
+        scan is done, see :meth:`wait`).
     widget : ipywidgets.VBox
         The whole explorer (what a notebook displays).
     """
@@ -142,7 +165,11 @@ class Explorer:
         self.stability = w.HTML()
         self.status = w.HTML()
         self._setup_figure(names)
-        self._critical_cache: dict = {}
+        self._critical_cache: dict = {}  # (damper, angle) -> CriticalSpeed or exception
+        self._critical_key = None  # what the widgets ask for
+        self._pending_key, self._pending = None, None  # the last scan started
+        self._lock = threading.Lock()
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="critical-speed")
         self.results: ExplorerResults | None = None
         controls = (self.k, self.c, self.alpha, self.speed, self.track, self.index,
                     self.point)
@@ -167,16 +194,54 @@ class Explorer:
         damper = _with_damper(self._base.damper, self.k.value, self.c.value)
         return replace_vehicle(self._base, damper, self.alpha.value)
 
-    def _critical(self, damper, alpha_deg: float):
-        if self._lateral is None:
-            return None
-        key = (repr(damper), float(alpha_deg))
-        if key not in self._critical_cache:  # a speed, track or index change reuses it
-            from .lateral import LateralVehicle, critical_speed
+    def _scan(self, key, damper, alpha_deg: float) -> None:
+        """The critical-speed scan, run by the background thread: cache the result and show
+        it if the widgets still ask for it."""
+        from .lateral import LateralVehicle, critical_speed
 
+        try:
             lv = LateralVehicle(self._lateral, damper, alpha_deg=alpha_deg)
-            self._critical_cache = {key: critical_speed(lv, step_kmh=CRITICAL_SPEED_STEP_KMH)}
-        return self._critical_cache[key]
+            found = critical_speed(lv, step_kmh=CRITICAL_SPEED_STEP_KMH)
+        except Exception as exc:  # shown in place of the speed, never a plausible number
+            found = exc
+        with self._lock:
+            if len(self._critical_cache) >= _CRITICAL_CACHE_SIZE:
+                self._critical_cache.pop(next(iter(self._critical_cache)))
+            self._critical_cache[key] = found
+            if key == self._critical_key and self.results is not None:
+                self.stability.value = self._stability_html(found)
+                self.results = replace(self.results, critical=_ok(found),
+                                       critical_pending=False)
+
+    def _critical(self, damper, alpha_deg: float):
+        """The cached critical speed (or failure) for this damper and angle, or None after
+        starting its scan in the background. Call with the lock held."""
+        key = (repr(damper), float(alpha_deg))
+        self._critical_key = key
+        if key in self._critical_cache:  # a speed, track or index change reuses it
+            return self._critical_cache[key]
+        if self._pending_key != key:
+            if self._pending is not None:
+                self._pending.cancel()  # not started yet: no longer asked for
+            self._pending_key = key
+            self._pending = self._pool.submit(self._scan, key, damper, alpha_deg)
+        return None
+
+    def wait(self, timeout: float | None = None) -> ExplorerResults:
+        """The results once the background critical-speed scan of the last update is done.
+
+        Parameters
+        ----------
+        timeout : float, optional
+            Seconds to wait at most (``concurrent.futures.TimeoutError`` after).
+
+        Returns
+        -------
+        ExplorerResults
+        """
+        if self._pending is not None:
+            self._pending.result(timeout)
+        return self.results
 
     def update(self) -> ExplorerResults:
         """Recompute and redraw for the widgets' current values."""
@@ -186,84 +251,205 @@ class Explorer:
         ix = RIDE_INDICES[self.index.value]
         res = ride_index(speed, index=ix.name, vehicle=vehicle, track=track)
         modal = modal_analysis(vehicle)
-        critical = self._critical(vehicle.damper, vehicle.alpha_deg)
         model = ComfortModel(vehicle, weighting=ix.weighting)
         H, Hw = model.track_response(2 * np.pi * _F_HZ, model.plant.delays(speed / 3.6))
         names = list(model.point_names)
         magnitude = {n: np.abs(H[:, i] * Hw) for i, n in enumerate(names)}
         self._draw(vehicle, magnitude, modal, ix)
         self.table.value = self._table_html(res, ix)
-        self.stability.value = self._stability_html(critical)
         seconds = time.perf_counter() - t0
         self.status.value = (f"<small>updated in {1e3 * seconds:.0f} ms "
                              f"({len(modal.eigenvalues)} eigenvalues)</small>")
-        self.results = ExplorerResults(vehicle, speed, track, res, modal, critical, _F_HZ,
-                                       magnitude, seconds)
+        with self._lock:  # the scan may finish meanwhile: read its cache once, here
+            found = (None if self._lateral is None
+                     else self._critical(vehicle.damper, vehicle.alpha_deg))
+            pending = self._lateral is not None and found is None
+            self.stability.value = self._stability_html(found, pending)
+            self.results = ExplorerResults(vehicle, speed, track, res, modal, _ok(found),
+                                           _F_HZ, magnitude, seconds, pending)
         return self.results
 
     # -- drawing ---------------------------------------------------------------------------
     def _setup_figure(self, names) -> None:
-        """Axes, labels and one line per point, made once: an update only moves data."""
+        """Axes, labels, legend and one artist per shown thing, made once.
+
+        An update moves the data of these artists and blits them onto a background (axes,
+        ticks, labels, legend) that is rendered only when an axis range changes.
+        """
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure  # no pyplot: the figure is drawn to PNG only
-        from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+        from matplotlib.ticker import FuncFormatter, LogLocator, NullLocator
 
         fig = Figure(figsize=(10, 3.6), dpi=72)
+        FigureCanvasAgg(fig)
         fig.subplots_adjust(left=0.08, right=0.98, bottom=0.14, top=0.9, wspace=0.22)
         ax, px = fig.subplots(1, 2, width_ratios=(1.2, 1.0))
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlim(_F_HZ[0], _F_HZ[-1])
-        # plain tick labels: the default log labels are mathtext, slow to lay out
+        # plain tick labels: the default log labels are mathtext, slow to lay out; no minor
+        # ticks: dozens of tick artists per redraw for little reading help
         ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
         ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.0e}"))
-        ax.xaxis.set_minor_formatter(NullFormatter())
         ax.yaxis.set_major_locator(LogLocator(numticks=6))
-        ax.yaxis.set_minor_formatter(NullFormatter())
+        for axis in (ax.xaxis, ax.yaxis):
+            axis.set_minor_locator(NullLocator())
         ax.set_xlabel("frequency (Hz)")
+        ax.set_ylabel("|weighted accel. / track| ((m/s²)/m)", fontsize=9)
         ax.grid(True, which="major", lw=0.3)
-        self._lines = {n: ax.plot(_F_HZ, np.ones_like(_F_HZ), label=n)[0] for n in names}
-        ax.legend(fontsize=8, loc="lower left")
-        (self._eig,) = px.plot([], [], "x", color="0.45", ms=5)
-        (self._modes,) = px.plot([], [], "o", color="C3", ms=7, mfc="none", mew=1.6)
+        self._lines = {n: ax.plot(_F_HZ, np.ones_like(_F_HZ), label=n, animated=True)[0]
+                       for n in names}
+        # in the background, upper left: the weighted acceleration is small at low frequency
+        legend = ax.legend(fontsize=8, loc="upper left")
+        (self._eig,) = px.plot([], [], "x", color="0.45", ms=5, animated=True)
+        (self._modes,) = px.plot([], [], "o", color="C3", ms=7, mfc="none", mew=1.6,
+                                 animated=True)
         px.axvline(0.0, color="0.6", lw=0.8)
         px.set_xlabel("Re λ (1/s)")
         px.set_ylabel("Im λ / 2π (Hz)")
-        self._labels: list = []
-        self._fig, self._bode, self._poles = fig, ax, px
+        for a in (ax, px):  # the titles change with the sliders: drawn with the data; a
+            # fixed height spares the layout of every tick label at each redraw
+            a.set_title(" ", fontsize=10, y=1.01).set_animated(True)
+        self._fig, self._bode, self._poles, self._legend = fig, ax, px, legend
+        self._label_pool: list = []  # one annotation per carbody mode, re-used
+        self._labels: list = []  # those shown by the last update
+        self._background = None  # per panel, the pixels of the axes, ticks and labels
+        self._poles_key = None  # the damper and angle the pole map shows
+        self._boxes = self._blank = None  # the panels' pixel boxes; their blank pixels
+
+    def _mode_labels(self, n: int) -> list:
+        """``n`` annotations of the pole map, made the first time they are needed."""
+        while len(self._label_pool) < n:
+            i = len(self._label_pool)
+            self._label_pool.append(self._poles.annotate(
+                "", (0.0, 0.0), xytext=(-6, 4 if i % 2 == 0 else -12),  # neighbours: above,
+                textcoords="offset points", fontsize=8, ha="right",   # below
+                animated=True, clip_on=True))
+        for t in self._label_pool[n:]:
+            t.set_visible(False)
+        return self._label_pool[:n]
 
     def _draw(self, vehicle, magnitude, modal, ix) -> None:
-        ax, px = self._bode, self._poles
+        ax = self._bode
         shown = [n for n in magnitude if self.point.value in ("all", n)]
         for n, line in self._lines.items():
             line.set_ydata(magnitude[n])
             line.set_visible(n in shown)
-        peak = max(magnitude[n].max() for n in shown)
-        floor = min(magnitude[n].min() for n in shown)
-        ax.set_ylim(max(floor, peak * 1e-4) / 1.5, peak * 1.5)
-        ax.set_ylabel(f"|{ix.weighting}-weighted accel. / track| ((m/s²)/m)", fontsize=9)
-        ax.set_title(f"weighted acceleration at {self.speed.value:g} km/h", fontsize=10)
+        # the range covers every point, so that the point selector does not rescale; it is
+        # kept while the peak stays within it by less than 30 times (no background redraw)
+        peak = max(float(m.max()) for m in magnitude.values())
+        floor = max(min(float(m.min()) for m in magnitude.values()), peak * 1e-4)
+        hi = ax.get_ylim()[1]
+        bode_range = self._background is None or not hi / 30.0 <= peak <= hi / 1.1
+        if bode_range:
+            ax.set_ylim(floor / 1.5, peak * 3.0)
+        ax.set_title(f"{ix.weighting}-weighted acceleration at {self.speed.value:g} km/h",
+                     fontsize=10)
+        # the pole map depends on the damper and the angle only: redrawn when they change
+        poles_key = (repr(vehicle.damper), vehicle.alpha_deg)
+        poles = self._background is None or poles_key != self._poles_key
+        poles_range = poles and self._set_poles(vehicle, modal)
+        self._poles_key = poles_key
+        self.figure.value = self._render(ranges=(bode_range, poles_range), poles=poles)
+
+    def _set_poles(self, vehicle, modal) -> bool:
+        """Move the pole map's markers and labels; True if its axis range had to change."""
+        px = self._poles
         lam = np.asarray(modal.eigenvalues)
         up = lam[(lam.imag >= 0) & (np.abs(lam) < 2 * np.pi * 40.0)]
         self._eig.set_data(up.real, up.imag / (2 * np.pi))
         modes = list(modal.modes.items())
-        ev = np.array([m.eigenvalue for _, m in modes])
+        ev = np.array([m.eigenvalue for _, m in modes], dtype=complex)
         self._modes.set_data(ev.real, ev.imag / (2 * np.pi))
-        for t in self._labels:
-            t.remove()
-        self._labels = [
-            px.annotate(f"{name} {m.frequency_hz:.2f} Hz, ζ={m.damping_ratio:.3f}",
-                        (m.eigenvalue.real, m.eigenvalue.imag / (2 * np.pi)),
-                        xytext=(-6, 4 if i % 2 == 0 else -12),  # neighbours: above, below
-                        textcoords="offset points", fontsize=8, ha="right")
-            for i, (name, m) in enumerate(modes)]
-        re_min = min(float(up.real.min()), float(ev.real.min()))
-        px.set_xlim(1.15 * re_min, -0.12 * re_min)
-        px.set_ylim(0.0, 1.15 * float(up.imag.max()) / (2 * np.pi))
+        self._labels = self._mode_labels(len(modes))
+        for t, (name, m) in zip(self._labels, modes):
+            t.xy = (m.eigenvalue.real, m.eigenvalue.imag / (2 * np.pi))
+            t.set_text(f"{name} {m.frequency_hz:.2f} Hz, ζ={m.damping_ratio:.3f}")
+            t.set_visible(True)
         px.set_title(f"poles, k={self.k.value:.3g} N/m, c={self.c.value:.3g} N s/m, "
                      f"α={vehicle.alpha_deg:g}°", fontsize=10)
+        re_min = min(float(up.real.min()), float(ev.real.min(initial=0.0)))
+        im_max = float(up.imag.max()) / (2 * np.pi)
+        (x0, x1), y1 = px.get_xlim(), px.get_ylim()[1]
+        if (self._background is not None and self._keep(x1 - x0, -1.15 * re_min)
+                and x0 <= 1.15 * re_min and self._keep(y1, 1.15 * im_max)):
+            return False
+        # with room: the damper's real pole (-k/c) moves far with the sliders
+        px.set_xlim(2.0 * re_min, -0.12 * 2.0 * re_min)
+        px.set_ylim(0.0, 1.6 * im_max)
+        return True
+
+    @staticmethod
+    def _keep(width: float, needed: float) -> bool:
+        """Whether an axis ``width`` shows the ``needed`` one, at most 6 times over: a range
+        is kept while the data fit it, as its change redraws the background."""
+        return needed <= width <= 6.0 * needed
+
+    def _render(self, *, ranges=(False, False), poles: bool = True) -> bytes:
+        """The figure as PNG.
+
+        The background of each panel (its axes, ticks and labels: every artist not
+        animated) is rendered when its axis range changed (``ranges``: Bode, pole map) and
+        its pixels kept; an update restores them and draws the moving artists over them,
+        on the pole map only if ``poles``, its data having changed.
+        """
+        from PIL import Image
+
+        fig, canvas = self._fig, self._fig.canvas
+        if self._background is None or (any(ranges) and self._boxes is None):
+            self._first_render()
+            poles = True
+        else:
+            for i, axes in enumerate((self._bode, self._poles)):
+                if ranges[i]:  # this panel's background alone, over a blank one
+                    canvas.restore_region(self._blank[i])
+                    fig.draw_artist(axes)
+                    self._background[i] = canvas.copy_from_bbox(self._boxes[i])
+            poles |= ranges[1]
+        canvas.restore_region(self._background[0])
+        for line in self._lines.values():
+            if line.get_visible():
+                fig.draw_artist(line)
+        fig.draw_artist(self._bode.title)
+        if poles:
+            canvas.restore_region(self._background[1])
+            for artist in (self._eig, self._modes, *self._labels, self._poles.title):
+                fig.draw_artist(artist)
         buf = io.BytesIO()
-        self._fig.savefig(buf, format="png")
-        self.figure.value = buf.getvalue()
+        # opaque figure: RGB, and a fast zlib level (the PNG is a few tens of kB either way)
+        Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw",
+                         "RGBA", 0, 1).convert("RGB").save(buf, format="png",
+                                                           compress_level=1)
+        return buf.getvalue()
+
+    def _first_render(self) -> None:
+        """Render the whole figure; keep each panel's pixels, blank and drawn."""
+        fig, canvas = self._fig, self._fig.canvas
+        for a in fig.axes:
+            a.set_visible(False)
+        canvas.draw()
+        for a in fig.axes:
+            a.set_visible(True)
+        self._boxes = self._panel_boxes(canvas.get_renderer())
+        boxes = self._boxes or [fig.bbox, fig.bbox]  # no split: both are the whole figure
+        self._blank = [canvas.copy_from_bbox(b) for b in boxes]
+        canvas.draw()
+        self._background = [canvas.copy_from_bbox(b) for b in boxes]
+
+    def _panel_boxes(self, renderer) -> list | None:
+        """The pixel boxes of the two panels (each axes with its ticks and labels, up to the
+        figure's top for its title), split between them; None if they do not separate."""
+        from matplotlib.transforms import Bbox
+
+        left = Bbox.union([self._bode.get_window_extent(),
+                           self._bode.xaxis.get_tightbbox(renderer)])
+        right = Bbox.union([self._poles.get_window_extent(),
+                            self._poles.yaxis.get_tightbbox(renderer)])
+        if left.x1 + 2 >= right.x0 - 2:
+            return None
+        mid = 0.5 * (left.x1 + right.x0)
+        w, h = self._fig.bbox.x1, self._fig.bbox.y1
+        return [Bbox([[0, 0], [mid, h]]), Bbox([[mid, 0], [w, h]])]
 
     def _table_html(self, res, ix) -> str:
         from ._html import html_table
@@ -276,9 +462,13 @@ class Explorer:
                               "comfort"], rows))
 
     @staticmethod
-    def _stability_html(critical) -> str:
+    def _stability_html(critical, pending: bool = False) -> str:
+        if pending:
+            return "<i>critical speed: computing…</i>"
         if critical is None:
             return "<i>no lateral data: no critical speed</i>"
+        if isinstance(critical, Exception):
+            return f"critical speed: <b>not found</b> ({html.escape(str(critical))})"
         if critical.critical_speed_kmh is None:
             return (f"critical speed: <b>stable up to {critical.max_speed_kmh:g} km/h</b>")
         return (f"critical speed: <b>{critical.critical_speed_kmh:.1f} km/h</b> "

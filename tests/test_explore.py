@@ -126,6 +126,8 @@ def test_critical_speed_equals_the_lateral_model(ex):
     ref = critical_speed(LateralVehicle(damper=Maxwell(ex.k.value, ex.c.value), alpha_deg=20.0),
                          step_kmh=CRITICAL_SPEED_STEP_KMH)
     assert ref.critical_speed_kmh is not None
+    assert ex.wait(timeout=60).critical == ref  # the scan runs in the background
+    assert not ex.results.critical_pending
     shown = re.search(r"([\d.]+) km/h", ex.stability.value)
     assert float(shown.group(1)) == pytest.approx(ref.critical_speed_kmh, abs=0.05)
     # a speed change keeps the (speed-independent) critical speed
@@ -146,15 +148,18 @@ def test_a_vehicle_file_with_lateral_data(tmp_path):
 
     text = data_path("vehicles/reference.toml").read_text(encoding="utf-8")
     path = tmp_path / "car.toml"
-    path.write_text(text + "\n[lateral]\nconicity = 0.3\n", encoding="utf-8")
+    assert "\nconicity = 0.15 " in text  # the template's [lateral] table: change one value
+    path.write_text(text.replace("\nconicity = 0.15 ", "\nconicity = 0.3 "), encoding="utf-8")
     e = explore(path)
     ref = critical_speed(LateralVehicle(LateralParameters(conicity=0.3),
                                         damper=Maxwell(e.k.value, e.c.value),
                                         alpha_deg=e.alpha.value),
                          step_kmh=CRITICAL_SPEED_STEP_KMH)
-    assert e.results.critical == ref
+    assert e.wait(timeout=60).critical == ref
     # without a [lateral] table: the comfort parts only
-    assert "no lateral data" in explore("manchester").stability.value
+    bare = tmp_path / "bare.toml"
+    bare.write_text(text[:text.index("\n[lateral]")] + "\n", encoding="utf-8")
+    assert "no lateral data" in explore(bare).stability.value
 
 
 @pytest.mark.parametrize("kwargs, name", [({"track": "medium"}, "track"),
@@ -164,3 +169,92 @@ def test_a_vehicle_file_with_lateral_data(tmp_path):
 def test_bad_arguments_are_named(kwargs, name):
     with pytest.raises(ValueError, match=name):
         explore(**kwargs)
+
+
+def _artists(fig) -> list:
+    """The figure's axes and every line, text, legend and collection they hold."""
+    out = []
+    for ax in fig.axes:
+        out += [ax, ax.title, ax.get_legend(), *ax.lines, *ax.texts, *ax.collections,
+                *ax.patches]
+    return out
+
+
+def _pixels(png: bytes) -> np.ndarray:
+    import io
+
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=np.int16)
+
+
+def test_an_update_moves_the_same_artists():
+    # every control, twice over: the figure keeps its axes, lines, texts and legend (an
+    # update moves their data), and the pixels shown equal a full redraw of the figure
+    e = explore(lateral=None)
+    fig = e._fig
+    before = [id(a) for a in _artists(fig)]
+    moves = {"speed": [200.0, 350.0], "k": [5e6, 4e7], "c": [2e5, 1.5e6],
+             "alpha": [5.0, 40.0], "track": ["high", "low"], "index": ["wz", "nmv"],
+             "point": ["B1", "all"]}
+    for _ in range(2):
+        for name, values in moves.items():
+            for v in values:
+                getattr(e, name).value = v
+                assert [id(a) for a in _artists(fig)] == before, name
+                assert len(fig.axes) == 2
+    labels = [t.get_text() for t in e._labels]
+    assert len(labels) == len(e.results.modal.modes)
+    shown = _pixels(e.figure.value)
+    e._background = None  # forget the kept pixels: render everything anew
+    full = _pixels(e._render())
+    assert shown.shape == full.shape
+    assert np.abs(shown - full).max() <= 8, "stale or missing pixels after the updates"
+
+
+def test_a_speed_change_keeps_the_background():
+    # the pole map and the axes do not depend on the speed: only the curves are redrawn
+    e = explore(lateral=None)
+    kept = list(e._background)
+    calls = []
+    draw = e._fig.canvas.draw
+    e._fig.canvas.draw = lambda *a, **k: (calls.append(1), draw(*a, **k))
+    e.speed.value = 280.0
+    e.speed.value = 320.0
+    assert calls == []
+    assert all(a is b for a, b in zip(e._background, kept))
+
+
+def test_the_critical_speed_does_not_hold_up_an_update(monkeypatch):
+    # a scan that cannot finish until released: the update returns without it, says it is
+    # being computed, and the result is shown (and kept in the results) once ready
+    import threading
+
+    import ayd_ss.lateral
+
+    release, started = threading.Event(), threading.Event()
+    real = ayd_ss.lateral.critical_speed
+
+    def slow(vehicle, **kwargs):
+        started.set()
+        assert release.wait(timeout=60)
+        return real(vehicle, **kwargs)
+
+    e = explore()
+    e.wait(timeout=60)
+    monkeypatch.setattr(ayd_ss.lateral, "critical_speed", slow)
+    e.alpha.value = 25.0
+    assert started.wait(timeout=60)
+    assert e.results.critical_pending and e.results.critical is None
+    assert "computing" in e.stability.value
+    e.speed.value = 220.0  # other updates go on meanwhile, the table with them
+    assert e.results.critical_pending
+    assert float(table_rows(e.table.value)["C"][0]) == pytest.approx(
+        nmv(220.0, k=e.k.value, c=e.c.value, alpha_deg=25.0)["C"].nmv, abs=5e-4)
+    release.set()
+    ref = real(LateralVehicle(damper=Maxwell(e.k.value, e.c.value), alpha_deg=25.0),
+               step_kmh=CRITICAL_SPEED_STEP_KMH)
+    res = e.wait(timeout=60)
+    assert not res.critical_pending and res.critical == ref
+    assert res.speed_kmh == 220.0  # the results of the last update, completed
+    assert "computing" not in e.stability.value
