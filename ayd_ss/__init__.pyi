@@ -165,7 +165,7 @@ from .studies.sweep import (
     save_sweep as save_sweep,
     sweep as sweep,
 )
-from .explore import explore as explore
+from .explorer import explore as explore
 
 # -- numerical options -----------------------------------------------------------------------
 from .options import Policy as Policy, get_options as get_options, set_options as set_options

@@ -25,7 +25,7 @@ import time
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-from ayd_ss.explore import explore  # noqa: E402
+from ayd_ss.explorer import explore  # noqa: E402
 
 MOVES = {  # control -> values it takes in turn
     "speed": [200.0, 250.0, 300.0, 350.0],

@@ -16,7 +16,7 @@ import pytest
 pytest.importorskip("ipywidgets", reason="ipywidgets is in the test extra")  # noqa: E402
 
 from ayd_ss import Maxwell, Vehicle, modal_analysis, nmv, ride_index  # noqa: E402
-from ayd_ss.explore import CRITICAL_SPEED_STEP_KMH, explore  # noqa: E402
+from ayd_ss.explorer import CRITICAL_SPEED_STEP_KMH, explore  # noqa: E402
 from ayd_ss.lateral import LateralVehicle, critical_speed  # noqa: E402
 
 _CELL = re.compile(r"<t[dh][^>]*>([^<]*)</t[dh]>")

@@ -27,7 +27,7 @@ sys.path.insert(0, str(ROOT))
 from tests.test_browser import Browser, _chromium  # noqa: E402
 
 CELLS = [
-    "from ayd_ss.explore import explore\n\nex = explore()  # sliders and selectors: move one\nex",
+    "from ayd_ss.explorer import explore\n\nex = explore()  # sliders and selectors: move one\nex",
     "ex.speed.value = 250.0  # the same from Python: the widgets above update\n"
     "ex.results.index.values",
 ]
