@@ -66,6 +66,7 @@ from ..weighting.filters import WEIGHTINGS
 from .closed_form import closed_form_applies, run_blocks, stack_variances, track_coefficients
 from .grid import GridVariances, grid_variances
 from .model import ComfortModel, _wab_modal, as_spectrum, nmv_from_rms
+from .prepared import BATCH_INSTEAD, refuse_nonlinear
 from .robust import WeightedChain
 from .template import (
     DescribedLayout,
@@ -190,6 +191,7 @@ def batch_variances(speed_ms, k, c, alpha, *, vehicle=None, track="low",
         The earlier name of ``vehicle`` (for a VehicleParameters).
     """
     policy = get_options()
+    refuse_nonlinear(vehicle, "batch_variances", BATCH_INSTEAD)
     t = reduced_batch(as_layout(vehicle if params is None else params))
     spec = as_spectrum(track)
     _, wab = _wab_modal(weighting)
@@ -306,7 +308,9 @@ def nmv_many(
     Raises
     ------
     ValueError
-        Naming the first argument out of range.
+        Naming the first argument out of range, or for a ``vehicle`` with a nonlinear
+        damper (its linear model depends on the speed and the track: use
+        :func:`ayd_ss.evaluate` for it).
 
     Examples
     --------
@@ -380,6 +384,7 @@ def nmv_many_result(
     ay = np.asarray(anti_yaw)
     if ay.dtype != bool:
         raise ValueError(f"anti_yaw={anti_yaw!r} is not allowed: expected booleans")
+    refuse_nonlinear(vehicle, "nmv_many", BATCH_INSTEAD)
     layout = as_layout(vehicle)
     shape = np.broadcast_shapes(sp.shape, kk.shape, cc.shape, al.shape, ay.shape)
     sp, kk, cc, al, ay = (np.broadcast_to(x, shape).ravel() for x in (sp, kk, cc, al, ay))

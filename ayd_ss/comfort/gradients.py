@@ -41,6 +41,7 @@ from ..model.vehicle import Vehicle
 from ..weighting.filters import WEIGHTINGS
 from .model import Z95, _wab_modal, as_spectrum
 from .plant import REFERENCE_POINTS, Plant
+from .prepared import BATCH_INSTEAD, refuse_nonlinear
 from .robust import WeightedChain
 from .robust import lyapunov_residual as _lyapunov_residual
 from .template import as_layout, maxwell_batch
@@ -196,6 +197,7 @@ def template_vehicle(vehicle, params, fname: str = "nmv_gradient") -> Vehicle:
     if not isinstance(vehicle, Vehicle):
         raise ValueError(f"vehicle={vehicle!r} is not allowed: expected an ayd_ss.Vehicle "
                          "(e.g. ayd_ss.load_vehicle('manchester'))")
+    refuse_nonlinear(vehicle, fname, BATCH_INSTEAD)
     return vehicle
 
 
@@ -252,8 +254,8 @@ def nmv_gradient(
     Raises
     ------
     ValueError
-        Naming the first argument out of range, or for ``vehicle`` and ``params``
-        together.
+        Naming the first argument out of range, for ``vehicle`` and ``params``
+        together, or for a ``vehicle`` with a nonlinear damper.
     UnstableSystemError
         If the vehicle is unstable or a Lyapunov solve is inaccurate.
 

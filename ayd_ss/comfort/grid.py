@@ -26,6 +26,7 @@ from .closed_form import (
     track_coefficients,
 )
 from .model import ComfortModel, _wab_modal, as_spectrum
+from .prepared import BATCH_INSTEAD, refuse_nonlinear
 from .template import as_layout, reduced_batch
 
 __all__ = ["GridVariances", "grid_variances"]
@@ -120,7 +121,8 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
     Raises
     ------
     ValueError
-        For arrays of the wrong shape, an unknown weighting or a vehicle of another type.
+        For arrays of the wrong shape, an unknown weighting, a vehicle of another type or
+        one with a nonlinear damper.
 
     Examples
     --------
@@ -138,6 +140,7 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
     from ..dampers.reduction import FAST_RATE
 
     policy = get_options()
+    refuse_nonlinear(vehicle, "grid_variances", BATCH_INSTEAD)
     layout = as_layout(vehicle)
     t = reduced_batch(layout)
     sp = np.asarray(speed_ms, dtype=float)

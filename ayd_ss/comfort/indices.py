@@ -128,8 +128,12 @@ class IndexResult:
     unit, weighting, symbol : str
     speed_kmh : float
     method : str
+        ``"equivalent-linear"`` for a vehicle with nonlinear dampers.
     track : str
         Label of the track.
+    info : dict
+        For an equivalent-linear result, ``info["equivalent_linear"]``: each damper's
+        ``c_eq`` and ``sigma_v`` (see :attr:`ayd_ss.comfort.model.NMVResult.info`).
     """
 
     index: str
@@ -142,20 +146,28 @@ class IndexResult:
     speed_kmh: float
     method: str
     track: str
+    info: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
-        """JSON form (``ayd-ss comfort --json``)."""
+        """JSON form (``ayd-ss comfort --json``); an equivalent-linear result adds
+        ``equivalent_linear`` (and ``warnings``)."""
+        from .model import _linearisation_dict
+
         return {"index": self.index, "symbol": self.symbol, "values": dict(self.values),
                 "rms": dict(self.rms), "comfort": dict(self.comfort), "unit": self.unit,
                 "weighting": self.weighting, "speed_kmh": self.speed_kmh,
-                "method": self.method, "track": self.track}
+                "method": self.method, "track": self.track,
+                **_linearisation_dict(self.info)}
 
     def table(self) -> str:
-        """Plain-text table."""
+        """Plain-text table (and, for an equivalent-linear result, each damper's ``c_eq``
+        and ``sigma_v``)."""
+        from .model import linearisation_lines
+
         lines = [f"{'point':<8}{self.symbol:>10}{'a_w (m/s2)':>12}  comfort"]
         for k, v in self.values.items():
             lines.append(f"{k:<8}{v:>10.4g}{self.rms[k]:>12.4f}  {self.comfort[k]}")
-        return "\n".join(lines)
+        return "\n".join(lines + linearisation_lines(self.info))
 
 
 def _track_label(track) -> str:
@@ -178,7 +190,11 @@ def ride_index(speed_kmh: float, *, index: str = "nmv", vehicle=None, **kwargs) 
         See :data:`RIDE_INDICES`; it fixes the weighting.
     vehicle : Vehicle, optional
         A full vehicle (:func:`ayd_ss.evaluate`); by default the paper's vehicle built from
-        the keywords of :func:`ayd_ss.nmv` (``k``, ``c``, ``alpha_deg``, ``anti_yaw``).
+        the keywords of :func:`ayd_ss.nmv` (``k``, ``c``, ``alpha_deg``, ``anti_yaw``). A
+        vehicle with nonlinear dampers is linearised at this speed and track
+        (:func:`ayd_ss.comfort.equivalent_linear.linearise`) and the index computed on
+        that linear vehicle with the index's weighting: ``method="equivalent-linear"``,
+        each damper's ``c_eq`` and ``sigma_v`` in ``info``.
     **kwargs
         The other keywords of :func:`ayd_ss.nmv` / :func:`ayd_ss.evaluate` (``track``,
         ``method``, ``pade``, ...), passed through. ``weighting`` is not allowed: the
@@ -218,7 +234,7 @@ def ride_index(speed_kmh: float, *, index: str = "nmv", vehicle=None, **kwargs) 
         index=ix.name, values=values, rms=rms,
         comfort=PointMap({k: ix.scale.classify(v) for k, v in values.items()}), unit=ix.unit,
         weighting=ix.weighting, symbol=ix.symbol, speed_kmh=float(res.speed_kmh),
-        method=res.method, track=_track_label(kwargs.get("track", "low")))
+        method=res.method, track=_track_label(kwargs.get("track", "low")), info=res.info)
 
 
 def plot_weightings(ax=None, names=None, f_hz=None):

@@ -47,7 +47,7 @@ from .methods import METHODS
 from .methods.frequency import temporal_psd
 from .methods.frequency import track_response as _track_response
 from .plant import REFERENCE_POINTS, Plant, PointMap, as_plant
-from .prepared import prepare, weighting_modal
+from .prepared import prepare, refuse_nonlinear, weighting_modal
 
 __all__ = [
     "Z95",
@@ -136,6 +136,11 @@ class NMVResult:
         Weighted and unweighted RMS (m/s^2) keyed by the description's point names (C,
         B1, B2 for the reference), in row order; the aliases ``center``, ``front``,
         ``rear`` are accepted on lookup.
+    info : dict
+        For ``method="equivalent-linear"`` (a vehicle with nonlinear dampers):
+        ``info["equivalent_linear"]``, each damper's ``c_eq`` and ``sigma_v``
+        (:meth:`ayd_ss.comfort.equivalent_linear.Linearisation.to_dict`), and
+        ``info["warning"]`` when the estimated error is large.
     """
 
     points: PointMap
@@ -193,14 +198,17 @@ class NMVResult:
             "speed_kmh": self.speed_kmh, "track_A": self.track_A, "method": self.method,
             "weighting": self.weighting,
         })
+        out.update(_linearisation_dict(self.info))
         return out
 
     def table(self) -> str:
+        """Plain-text table of the points (and, for an equivalent-linear result, of each
+        damper's ``c_eq`` and ``sigma_v``)."""
         lines = [f"{'point':<8}{'NMV_z':>8}{'a_w (m/s2)':>12}{'a_rms (m/s2)':>14}  comfort"]
         for name, p in self.points.items():
             lines.append(f"{_LABEL.get(name, name):<8}{p.nmv:>8.3f}{p.rms:>12.4f}"
                          f"{p.rms_unweighted:>14.4f}  {p.comfort}")
-        return "\n".join(lines)
+        return "\n".join(lines + linearisation_lines(self.info))
 
     def _repr_html_(self) -> str:
         rows = "".join(
@@ -212,7 +220,45 @@ class NMVResult:
                 f"method {self.method!r}, weighting {self.weighting}</p>"
                 "<table><tr><th>point</th><th>NMV<sub>z</sub></th><th>a<sub>w</sub> (m/s²)"
                 "</th><th>a<sub>rms</sub> (m/s²)</th><th>comfort</th></tr>"
-                f"{rows}</table>")
+                f"{rows}</table>{_linearisation_html(self.info)}")
+
+
+def _linearisation_dict(info: dict) -> dict:
+    """The JSON keys of an equivalent-linear result: ``equivalent_linear`` (and
+    ``warnings``); nothing for a linear one."""
+    out: dict = {}
+    if "equivalent_linear" in info:
+        out["equivalent_linear"] = info["equivalent_linear"]
+    if "warning" in info:
+        out["warnings"] = [info["warning"]]
+    return out
+
+
+def _linearisation_html(info: dict) -> str:
+    lin = info.get("equivalent_linear")
+    if not lin:
+        return ""
+    rows = "".join(f"<tr><td>{n}</td><td>{d['c_eq']:.5g}</td><td>{d['sigma_v']:.4g}</td>"
+                   f"<td>{d['sigma_v_over_v0']:.3g}</td></tr>" for n, d in lin["dampers"].items())
+    return ("<p>equivalent-linear dampers (Gaussian linearisation)</p><table><tr><th>damper"
+            "</th><th>c<sub>eq</sub> (N s/m)</th><th>σ<sub>v</sub> (m/s)</th>"
+            f"<th>σ<sub>v</sub>/v<sub>0</sub></th></tr>{rows}</table>")
+
+
+def linearisation_lines(info: dict) -> list[str]:
+    """Text lines of an equivalent-linear result's dampers (none for a linear result):
+    each damper's ``c_eq``, ``sigma_v``, ``sigma_v / v0`` and estimated error."""
+    lin = info.get("equivalent_linear")
+    if not lin:
+        return []
+    lines = [f"equivalent-linear dampers (Gaussian linearisation, {lin['iterations']} "
+             f"iterations, tol {lin['tolerance']:g}):",
+             f"  {'damper':<18}{'c_eq (N s/m)':>14}{'sigma_v (m/s)':>15}{'sigma_v/v0':>12}"
+             f"{'est. error':>12}"]
+    for name, d in lin["dampers"].items():
+        lines.append(f"  {name:<18}{d['c_eq']:>14.5g}{d['sigma_v']:>15.4g}"
+                     f"{d['sigma_v_over_v0']:>12.3g}{100 * d['estimated_error']:>11.1f}%")
+    return lines
 
 
 @lru_cache(maxsize=8)
@@ -265,7 +311,11 @@ class ComfortModel:
     Parameters
     ----------
     vehicle : Vehicle, VehicleDescription or Plant
-        Any number of wheelsets and output points.
+        Any number of wheelsets and output points, linear laws only: a nonlinear damper
+        (:class:`~ayd_ss.dampers.BlowOffDamper`, ...) is refused, since its linear model
+        depends on the speed and the track (:func:`evaluate` linearises it;
+        ``ComfortModel(linearise(vehicle, speed_kmh, track).description)`` is the model at
+        one speed and track, :func:`ayd_ss.comfort.equivalent_linear.linearise`).
     weighting : str
         A parameter set of :data:`ayd_ss.weighting.filters.WEIGHTINGS` (EN 12299 by
         default).
@@ -291,11 +341,14 @@ class ComfortModel:
     ------
     UnstableSystemError
         If the vehicle is not asymptotically stable (no variance exists).
+    ValueError
+        For a vehicle with a nonlinear law.
     """
 
     def __init__(self, vehicle: Vehicle | VehicleDescription | Plant, *,
                  weighting: str = "en12299", cond_limit: float | None = None,
                  policy: Policy | None = None) -> None:
+        refuse_nonlinear(vehicle, "ComfortModel")
         self.plant = plant = as_plant(vehicle)
         self.vehicle = vehicle if isinstance(vehicle, Vehicle) else None
         policy = get_options() if policy is None else policy
@@ -515,17 +568,25 @@ def evaluate(
 ) -> NMVResult:
     """NMV_z of a fully specified vehicle (any damper model, any wheelsets and points).
 
+    A vehicle with nonlinear dampers (:class:`~ayd_ss.dampers.BlowOffDamper`,
+    :class:`~ayd_ss.dampers.TableDamper`) is evaluated by Gaussian equivalent
+    linearisation (:func:`ayd_ss.comfort.equivalent_linear.equivalent_linear_nmv`): the
+    result has ``method="equivalent-linear"`` and each damper's ``c_eq`` and ``sigma_v``
+    in ``info["equivalent_linear"]``.
+
     Parameters
     ----------
     vehicle : Vehicle, VehicleDescription or Plant
-        For example ``Vehicle(damper=Zener(...), alpha_deg=10)``.
+        For example ``Vehicle(damper=Zener(...), alpha_deg=10)`` or
+        ``Vehicle(damper=BlowOffDamper(k_s=1e7, c1=5e5, c2=5e4, v0=0.01))``.
     speed_kmh : float
         Running speed, km/h, in (0, 600].
     track : str, float or spectrum
         ``"low"`` (default), ``"high"``, a value of the ORE B176 coefficient ``A``, or any
         object of the track protocol.
     method : str
-        A name of :data:`METHODS`.
+        A name of :data:`METHODS`; with nonlinear dampers only ``"exact"`` (the
+        linearisation iterates on exact variances).
     weighting : str
         A name of :data:`ayd_ss.weighting.filters.WEIGHTINGS`.
     pade : PadeSettings, optional
@@ -533,6 +594,19 @@ def evaluate(
     Returns
     -------
     NMVResult
+
+    Raises
+    ------
+    ValueError
+        For a nonlinear damper with a method other than ``"exact"`` or with ``pade``.
+    ConvergenceError
+        If the equivalent linearisation does not converge.
+
+    Warns
+    -----
+    EquivalentLinearWarning
+        For an equivalent-linear result whose estimated error exceeds 2 %
+        (:data:`ayd_ss.comfort.equivalent_linear.WARN_ERROR`).
 
     Examples
     --------
@@ -542,7 +616,23 @@ def evaluate(
     True
     >>> list(res.points)
     ['C', 'B1', 'B2']
+    >>> from ayd_ss.dampers import BlowOffDamper
+    >>> res = evaluate(Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, 0.01)), 250.0)
+    >>> res.method, 5e4 < res.info["equivalent_linear"]["dampers"]["ayd_rear_outer"]["c_eq"] < 5e5
+    ('equivalent-linear', True)
     """
+    if not isinstance(vehicle, Plant):
+        from .equivalent_linear import equivalent_linear_nmv, has_nonlinear
+
+        if has_nonlinear(vehicle):
+            if method != "exact" or pade is not None:
+                what = f"method={method!r}" if method != "exact" else f"pade={pade!r}"
+                label = getattr(getattr(vehicle, "damper", None), "kind", "nonlinear")
+                raise ValueError(
+                    f"{what} is not allowed with a nonlinear damper ({label}): its Gaussian "
+                    "equivalent linearisation iterates on exact variances; expected "
+                    "method='exact'")
+            return equivalent_linear_nmv(vehicle, speed_kmh, track, weighting=weighting)
     return ComfortModel(vehicle, weighting=weighting).nmv(speed_kmh, track, method=method,
                                                           pade=pade)
 
@@ -560,6 +650,10 @@ def nmv(
     pade: PadeSettings | None = None,
 ) -> NMVResult:
     """Comfort index NMV_z of the paper's vehicle with Maxwell anti-yaw dampers.
+
+    Any other law, nonlinear ones included, goes through :func:`evaluate`:
+    ``evaluate(Vehicle(damper=BlowOffDamper(...), alpha_deg=...), speed_kmh)`` (Gaussian
+    equivalent linearisation).
 
     Parameters
     ----------

@@ -25,7 +25,67 @@ from ..weighting.filters import WEIGHTINGS, wab_matrices
 from .closed_form import modal_form
 from .plant import Plant
 
-__all__ = ["PreparedPlant", "prepare", "weighting_modal"]
+__all__ = ["PreparedPlant", "prepare", "weighting_modal", "refuse_nonlinear",
+           "NONLINEAR_INSTEAD", "BATCH_INSTEAD"]
+
+NONLINEAR_INSTEAD = ("ayd_ss.evaluate(vehicle, speed_kmh, track=...) (Gaussian equivalent "
+                     "linearisation), or ayd_ss.comfort.equivalent_linear.linearise(vehicle, "
+                     "speed_kmh, track).description for the linear vehicle at one speed and track")
+"""What the refusals of :func:`refuse_nonlinear` point to by default."""
+
+
+BATCH_INSTEAD = ("Maxwell (k, c) configurations on a linear base vehicle (its damper is "
+                 "replaced by theirs); for the nonlinear damper itself, ayd_ss.evaluate("
+                 "vehicle, speed_kmh) per speed (Gaussian equivalent linearisation)")
+"""What the refusals of the batched Maxwell functions (``nmv_many``, the grid, the
+gradients) point to."""
+
+
+def refuse_nonlinear(vehicle, where: str, instead: str = NONLINEAR_INSTEAD) -> None:
+    """Refuse, in one line, a vehicle with a nonlinear law where only linear laws apply.
+
+    A nonlinear damper (:class:`~ayd_ss.dampers.blow_off.NonlinearDamper`) assembles as
+    its small-amplitude tangent; a comfort result of that tangent would be a plausible
+    but wrong number, since the damper's linear model depends on the speed and the track.
+
+    Parameters
+    ----------
+    vehicle : object
+        A Vehicle or VehicleDescription (anything else passes: a Plant is linear).
+    where : str
+        The function or class that refuses, e.g. ``"ComfortModel"``.
+    instead : str
+        What to use instead.
+
+    Raises
+    ------
+    ValueError
+        Naming the nonlinear damper, if ``vehicle`` has one.
+
+    Examples
+    --------
+    >>> from ayd_ss import Vehicle
+    >>> from ayd_ss.dampers import BlowOffDamper
+    >>> refuse_nonlinear(Vehicle(), "ComfortModel")  # a Maxwell damper: nothing to refuse
+    >>> refuse_nonlinear(Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, 0.01)), "f", "g")
+    Traceback (most recent call last):
+    ...
+    ValueError: vehicle with the nonlinear damper bilinear k_s=1e+07, ... is not allowed in f: ...
+    """
+    from .equivalent_linear import has_nonlinear  # (it builds on this module)
+
+    if not has_nonlinear(vehicle):
+        return
+    from ..dampers.nonlinear_dynamics import nonlinear_elements
+    from ..dampers.registry import damper_label
+
+    if hasattr(vehicle, "damper"):
+        what = f"the nonlinear damper {damper_label(vehicle.damper)}"
+    else:
+        name, law = next(iter(nonlinear_elements(vehicle).items()))
+        what = f"the nonlinear law {damper_label(law)} (element {name})"
+    raise ValueError(f"vehicle with {what} is not allowed in {where}: its linear model "
+                     f"depends on the speed and the track; use {instead}")
 
 
 @lru_cache(maxsize=8)
@@ -82,6 +142,10 @@ def prepare(plant: Plant, weighting: str, policy: Policy) -> PreparedPlant:
     Parameters
     ----------
     plant : Plant
+        A linear plant. A Vehicle or VehicleDescription is refused (with a nonlinear
+        damper, one line naming it: its linear model depends on the speed and the track,
+        see :func:`refuse_nonlinear`); a Plant built from a nonlinear vehicle is the
+        small-amplitude tangent of its dampers.
     weighting : str
     policy : Policy
 
@@ -93,6 +157,8 @@ def prepare(plant: Plant, weighting: str, policy: Policy) -> PreparedPlant:
     ------
     UnstableSystemError
         If the vehicle is not asymptotically stable (no variance exists).
+    ValueError
+        If ``plant`` is not a Plant.
 
     Warns
     -----
@@ -108,6 +174,10 @@ def prepare(plant: Plant, weighting: str, policy: Policy) -> PreparedPlant:
     >>> p.closed_form, p.plant.points
     (True, ('C', 'B1', 'B2'))
     """
+    if not isinstance(plant, Plant):
+        refuse_nonlinear(plant, "prepare")
+        raise ValueError(f"plant={plant!r} is not allowed: expected a Plant "
+                         "(ayd_ss.comfort.plant.as_plant(vehicle))")
     weighting = one_of("weighting", weighting, WEIGHTINGS)
     lam, V = np.linalg.eig(plant.A)
     check_stable(plant.A, "the vehicle", eigenvalues=lam)
