@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 
 from ._common import (
     CliError,
@@ -14,6 +13,7 @@ from ._common import (
     damper_label,
     vehicle_from_args,
 )
+from .nmv import quiet_evaluate, refuse_method, result_warnings
 
 HELP = "a ride index (nmv, wz, iso2631) at the carbody centre and above the bogies"
 
@@ -51,22 +51,26 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise CliError("--" + str(exc)) from None
     veh = _vehicle(args)
-    res = ride_index(args.speed, index=args.index, vehicle=veh, track=track,
-                     method=args.method)
+    refuse_method(veh, args.method)
+    # nonlinear dampers: the index of the equivalent linear vehicle
+    res = quiet_evaluate(ride_index, args.speed, index=args.index, vehicle=veh, track=track,
+                         method=args.method)
     out = res.to_dict()
     out["track"] = args.track
     fit = track.fit_error_at(args.speed / 3.6) if hasattr(track, "fit_error_at") else None
     note = track.speed_note(args.speed) if hasattr(track, "speed_note") else None
-    if note:  # e.g. an FRA class above its permitted speed: one line, not a warning dump
-        sys.stderr.write(f"ayd-ss comfort: warning: {note}\n")
-        out["warnings"] = [note]
+    # e.g. an FRA class above its permitted speed, or a linearisation beyond its
+    # accuracy: one line each, not a warning dump
+    warned = result_warnings("comfort", res.info, [note])
+    if warned:
+        out["warnings"] = warned
     if fit is not None:  # a fitted PSD table: how well it serves at this speed
         out["fit_error"] = fit.to_dict()
     if args.json:
         print(json.dumps(out))
     else:
         print(f"{res.symbol} ({args.index}, weighting {res.weighting}) at {args.speed:g} km/h, "
-              f"track {args.track}, method {args.method}")
+              f"track {args.track}, method {res.method}")
         print(f"anti-yaw dampers: {damper_label(veh.damper)}")
         print(res.table())
         if fit is not None:

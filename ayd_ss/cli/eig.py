@@ -19,12 +19,20 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..dampers import is_nonlinear
     from ..model.modal import modal_analysis
 
     veh = vehicle_from_args(args)
     res = modal_analysis(veh)
+    # a nonlinear damper's modes are those of its small-amplitude tangent Maxwell element
+    note = (f"nonlinear anti-yaw dampers: small-amplitude modes (tangent Maxwell k_s="
+            f"{veh.damper.k_s:g}, c={veh.damper.small_amplitude_damping:g} N s/m)"
+            if is_nonlinear(veh.damper) else None)
     if args.json:
-        print(json.dumps(res.to_dict()))
+        out = res.to_dict()
+        if note:
+            out["note"] = note
+        print(json.dumps(out))
     else:
         what = damper_label(veh.damper)
         if veh.damper is not None:
@@ -33,6 +41,8 @@ def run(args: argparse.Namespace) -> int:
         body = "rigid carbody" if n == 0 else f"{n} carbody bending mode{'s' * (n > 1)}"
         source = f"{args.vehicle}, " if args.vehicle else ""
         print(f"Carbody modes, {source}{body}, {what}")
+        if note:
+            print(note)
         print(res.table())
         print(f"({len(res.eigenvalues)} vehicle eigenvalues; --json lists them)")
     return 0

@@ -19,6 +19,36 @@ from ._common import (
 HELP = "comfort index NMV_z (EN 12299, Gaussian form) at the carbody centre and bogies"
 
 
+def quiet_evaluate(func, *args, **kwargs):
+    """``func(*args, **kwargs)`` (an evaluation that may linearise nonlinear dampers) with
+    its :class:`~ayd_ss.comfort.equivalent_linear.EquivalentLinearWarning` held back: the
+    result's ``info["warning"]`` carries it, and the command prints it as one line."""
+    import warnings
+
+    from ..comfort.equivalent_linear import EquivalentLinearWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", EquivalentLinearWarning)
+        return func(*args, **kwargs)
+
+
+def refuse_method(veh, method: str) -> None:
+    """A nonlinear damper is linearised on exact variances: ``--method`` must be exact."""
+    from ..dampers import is_nonlinear
+
+    if method != "exact" and is_nonlinear(veh.damper):
+        raise CliError(f"--method {method} is not allowed with the nonlinear damper "
+                       f"{damper_label(veh.damper)}: its equivalent linearisation iterates on "
+                       "exact variances; expected --method exact")
+
+
+def result_warnings(command: str, info: dict, notes: list[str]) -> list[str]:
+    """Write each warning of a result (``info["warning"]``) and each note as one stderr
+    line; return them all (the JSON's ``warnings``)."""
+    out = [n for n in notes if n] + ([info["warning"]] if "warning" in info else [])
+    for w in out:
+        sys.stderr.write(f"ayd-ss {command}: warning: {w}\n")
+    return out
 
 
 def register(sub) -> None:
@@ -44,25 +74,28 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise CliError(str(exc)) from None
     veh = vehicle_from_args(args)
-    res = evaluate(veh, args.speed, track=args.track, method=args.method,
-                   weighting=args.weighting)
+    refuse_method(veh, args.method)
+    # nonlinear dampers: the equivalent-linear result (method "equivalent-linear")
+    res = quiet_evaluate(evaluate, veh, args.speed, track=args.track, method=args.method,
+                         weighting=args.weighting)
     fit = args.track.fit_error_at(args.speed / 3.6) if hasattr(
         args.track, "fit_error_at") else None  # a fitted PSD table: how well it serves here
     note = args.track.speed_note(args.speed) if hasattr(args.track, "speed_note") else None
-    if note:  # e.g. an FRA class above its permitted speed: one line, not a warning dump
-        sys.stderr.write(f"ayd-ss nmv: warning: {note}\n")
+    # e.g. an FRA class above its permitted speed, or a linearisation beyond its
+    # accuracy: one line each, not a warning dump
+    warned = result_warnings("nmv", res.info, [note])
     if args.json:
         out = res.to_dict()
         if fit is not None:
             out["fit_error"] = fit.to_dict()
-        if note:
-            out["warnings"] = [note]
+        if warned:
+            out["warnings"] = warned
         print(json.dumps(out))
     else:
         track = (f"A={res.track_A:.4g} rad m" if res.track_A is not None
                  else getattr(args.track, "name", "") or str(args.track))
         print(f"NMV_z at {args.speed:g} km/h, track {track}, "
-              f"method {args.method}, weighting {args.weighting}")
+              f"method {res.method}, weighting {args.weighting}")
         print(f"anti-yaw dampers: {damper_label(veh.damper)}")
         print(res.table())
         if fit is not None:
