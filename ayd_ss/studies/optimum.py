@@ -22,6 +22,7 @@ import numpy as np
 from .._units import kmh_to_ms
 from .._validation import ConvergenceError, in_range, one_of, positive, positive_int
 from ..comfort.model import METHODS, POINTS, ComfortModel, as_spectrum, nmv_from_rms
+from ..comfort.prepared import refuse_nonlinear
 from ..excitation.track import TrackSpectrum
 from ..model.parameters import VehicleParameters
 from ..model.vehicle import Vehicle
@@ -230,6 +231,9 @@ def _index(index: str, weighting: str):
 
 def _optima(k, points, speed_kmh, alpha_deg, bounds, track, weighting, params, rtol,
             grid_points, method="exact", index="nmv") -> list[OptimalDamping]:
+    refuse_nonlinear(params, "optimal_damping", "a VehicleParameters (the search varies "
+                     "Maxwell c); for a nonlinear damper, ayd_ss.evaluate(Vehicle(damper=...), "
+                     "speed_kmh) or ayd_ss.studies.blow_off_study.blow_off_study")
     k = positive("k", k, "N/m")
     speed = kmh_to_ms(speed_kmh)
     speed_kmh = float(speed_kmh)

@@ -98,3 +98,15 @@ def test_eig_says_small_amplitude(capsys):
     out = json.loads(_run(capsys, ["eig", *QUIET, "--json"]).out)
     assert "small-amplitude" in out["note"]
     assert "small-amplitude" not in _run(capsys, ["eig"]).out
+
+
+def test_sweep_refuses_a_bilinear_damper(capsys, tmp_path):
+    out = str(tmp_path / "s.nc")
+    line = fails(capsys, ["sweep", *SPEED, *BUSY, "--out", out, "--jobs", "1"],
+                 "not allowed in sweep")
+    assert "bilinear" in line
+    path = tmp_path / "coach.toml"
+    Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, 0.002)).to_file(path)
+    fails(capsys, ["sweep", *SPEED, "--vehicle", str(path), "--out", out, "--jobs", "1"],
+          "as the base vehicle")
+    assert not (tmp_path / "s.nc").exists()

@@ -177,3 +177,34 @@ def test_batched_grid_and_gradient_refuse_a_nonlinear_vehicle():
             call()
         msg = _one_line(info)
         assert f"not allowed in {where}" in msg and "bilinear" in msg and "evaluate" in msg
+
+
+def test_sweep_and_optima_refuse_a_nonlinear_damper():
+    from ayd_ss.studies.design_optimum import optimal_design
+    from ayd_ss.studies.optimum import optimal_damping
+    from ayd_ss.studies.sweep import sweep
+
+    veh = Vehicle(damper=BUSY)
+    calls = {
+        # the grid would replace the base vehicle's damper by Maxwell(1e7, 5e5)
+        "sweep (as the base vehicle": lambda: sweep([SPEED], vehicle=veh, jobs=1,
+                                                     progress=False),
+        "sweep:": lambda: sweep([SPEED], damper=BUSY, jobs=1, progress=False),
+        "optimal_damping": lambda: optimal_damping(1e7, speed_kmh=SPEED, params=veh),
+        "optimal_design": lambda: optimal_design(speeds_kmh=SPEED, vehicle=veh),
+    }
+    for where, call in calls.items():
+        with pytest.raises(ValueError) as info:
+            call()
+        msg = _one_line(info)
+        assert f"not allowed in {where}" in msg and "bilinear" in msg, msg
+
+
+def test_sweep_of_modes_only_takes_the_small_amplitude_damper():
+    from ayd_ss.model.modal import modal_analysis
+    from ayd_ss.studies.sweep import sweep
+
+    ds = sweep([SPEED], damper=BUSY, nmv=False, modal=True, jobs=1, progress=False)
+    ref = modal_analysis(Vehicle(damper=Maxwell(K_S, C1)))
+    assert ds.frequency_hz.sel(mode="bounce").item() == pytest.approx(
+        ref.modes["bounce"].frequency_hz, rel=1e-9)

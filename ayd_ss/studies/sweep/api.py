@@ -266,7 +266,10 @@ def sweep(
     ------
     ValueError
         For bad grid values (one line naming the parameter); numerical failures of
-        single configurations are recorded in ``status`` instead.
+        single configurations are recorded in ``status`` instead. A nonlinear damper
+        (:class:`~ayd_ss.dampers.BlowOffDamper`, ...) in ``vehicle``, or in the grid when
+        ``nmv`` or ``psd_f_hz`` is asked, is refused: its linear model depends on the
+        speed and the track (:func:`ayd_ss.evaluate` linearises it at one of each).
     KeyboardInterrupt
         Re-raised after finished tasks are on disk and the workers are stopped; re-run
         to resume.
@@ -291,6 +294,24 @@ def sweep(
                     resume=resume, progress=progress, compress=compress,
                     overwrite=overwrite)
     return run_sweep(spec, how)
+
+
+_NONLINEAR_INSTEAD = ("ayd_ss.evaluate(Vehicle(damper=...), speed_kmh) per speed and track "
+                      "(Gaussian equivalent linearisation), or ayd_ss.studies.blow_off_study"
+                      ".blow_off_study over the blow-off velocity")
+
+
+def _refuse_nonlinear(base: Vehicle, plan, comfort: bool) -> None:
+    """A nonlinear damper in the base vehicle (which the grid's dampers would silently
+    replace) or, for comfort results, in the grid: one line naming it."""
+    from ...comfort.prepared import refuse_nonlinear
+    from ...dampers import is_nonlinear
+
+    refuse_nonlinear(base, "sweep (as the base vehicle: the grid sets its damper)",
+                     _NONLINEAR_INSTEAD)
+    bad = next((d for d, _ in plan.configs if is_nonlinear(d)), None) if comfort else None
+    if bad is not None:
+        refuse_nonlinear(dataclasses.replace(base, damper=bad), "sweep", _NONLINEAR_INSTEAD)
 
 
 def run_sweep(spec: SweepSpec, execution: Execution | None = None):
@@ -333,6 +354,7 @@ def run_sweep(spec: SweepSpec, execution: Execution | None = None):
         raise ValueError("nmv=False is not allowed without psd_f_hz or modal=True: expected "
                          "something to compute")
     base = _base_vehicle(spec.vehicle, spec.params)
+    _refuse_nonlinear(base, plan, spec.nmv or fgrid is not None)
     points = _point_info(base)
     from ...model.modal import carbody_modes
 
