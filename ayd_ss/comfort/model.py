@@ -622,9 +622,9 @@ def evaluate(
     ('equivalent-linear', True)
     """
     if not isinstance(vehicle, Plant):
-        from .equivalent_linear import equivalent_linear_nmv, has_nonlinear
+        from . import equivalent_linear  # (it builds on this module)
 
-        if has_nonlinear(vehicle):
+        if equivalent_linear.has_nonlinear(vehicle):
             if method != "exact" or pade is not None:
                 what = f"method={method!r}" if method != "exact" else f"pade={pade!r}"
                 label = getattr(getattr(vehicle, "damper", None), "kind", "nonlinear")
@@ -632,7 +632,8 @@ def evaluate(
                     f"{what} is not allowed with a nonlinear damper ({label}): its Gaussian "
                     "equivalent linearisation iterates on exact variances; expected "
                     "method='exact'")
-            return equivalent_linear_nmv(vehicle, speed_kmh, track, weighting=weighting)
+            return equivalent_linear.equivalent_linear_nmv(vehicle, speed_kmh, track,
+                                                           weighting=weighting)
     return ComfortModel(vehicle, weighting=weighting).nmv(speed_kmh, track, method=method,
                                                           pade=pade)
 

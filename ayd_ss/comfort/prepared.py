@@ -72,9 +72,11 @@ def refuse_nonlinear(vehicle, where: str, instead: str = NONLINEAR_INSTEAD) -> N
     ...
     ValueError: vehicle with the nonlinear damper bilinear k_s=1e+07, ... is not allowed in f: ...
     """
-    from .equivalent_linear import has_nonlinear  # (it builds on this module)
+    if isinstance(vehicle, Plant):  # linear by construction (and the hot path)
+        return
+    from . import equivalent_linear  # (it builds on this module)
 
-    if not has_nonlinear(vehicle):
+    if not equivalent_linear.has_nonlinear(vehicle):
         return
     from ..dampers.nonlinear_dynamics import nonlinear_elements
     from ..dampers.registry import damper_label
