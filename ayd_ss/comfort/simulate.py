@@ -53,6 +53,7 @@ from ..weighting.en12299 import (
 )
 from .model import nmv_from_rms
 from .plant import REFERENCE_POINTS, Plant, PointMap, as_plant
+from .prepared import refuse_nonlinear
 
 _LABEL = {v: k for k, v in REFERENCE_POINTS.items()}
 
@@ -321,6 +322,8 @@ def simulate_comfort(
     spec = track if hasattr(track, "spatial_psd") else track_spectrum(track)
     if vehicle is None:
         vehicle = Vehicle.from_paper(k, c, alpha_deg, anti_yaw=anti_yaw)
+    # a nonlinear damper would be simulated as its small-amplitude tangent
+    refuse_nonlinear(vehicle, "simulate_comfort", "simulate_nonlinear(vehicle, speed_kmh)")
     plant = as_plant(vehicle)
     Aw, Bw, Cw, Dw = (np.asarray(x, dtype=float) for x in wab_matrices(weighting))
     lam = np.concatenate([np.linalg.eigvals(plant.A), np.linalg.eigvals(Aw)])

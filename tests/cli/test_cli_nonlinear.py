@@ -110,3 +110,14 @@ def test_sweep_refuses_a_bilinear_damper(capsys, tmp_path):
     fails(capsys, ["sweep", *SPEED, "--vehicle", str(path), "--out", out, "--jobs", "1"],
           "as the base vehicle")
     assert not (tmp_path / "s.nc").exists()
+
+
+def test_simulate_refuses_a_bilinear_damper(capsys):
+    # the linear simulation would run the small-amplitude tangent: refused, and pointed
+    # to the nonlinear simulation
+    line = fails(capsys, ["simulate", *SPEED, *BUSY], "not allowed in simulate_comfort")
+    assert "bilinear" in line and "simulate_nonlinear" in line
+    from ayd_ss.comfort.simulate import simulate_comfort
+
+    with pytest.raises(ValueError, match="simulate_nonlinear"):
+        simulate_comfort(250.0, vehicle=Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, 0.002)))
