@@ -143,7 +143,8 @@ def add_vehicle_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--no-ayd", action="store_true", help="leave the anti-yaw dampers out")
     g.add_argument("--damper", metavar="NAME", default=None, action=_Given,
                    help="anti-yaw damper model: kelvin_voigt, maxwell, zener, maxwell_bushing, "
-                        "generalized_maxwell (gmaxwell), inerter_spring_damper (inerter)")
+                        "generalized_maxwell (gmaxwell), inerter_spring_damper (inerter); "
+                        "nonlinear: bilinear (blow_off), damper_table (table)")
     g.add_argument("--damper-param", metavar="KEY=VALUE", nargs="+", default=None,
                    action=_Extend, dest="damper_param",
                    help="parameters of --damper in SI units, e.g. k=2e7 c=3e5 "
