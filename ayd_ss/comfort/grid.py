@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._threads import one_blas_thread
+from .._units import speeds_ms
 from .._validation import NumericalAccuracyWarning, one_of, positive_int
 from ..dampers import Maxwell
 from ..options import get_options
@@ -145,10 +146,7 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
     refuse_nonlinear(vehicle, "grid_variances", BATCH_INSTEAD)
     layout = as_layout(vehicle)
     t = reduced_batch(layout)
-    sp = np.asarray(speed_ms, dtype=float)
-    if sp.ndim != 1 or not len(sp):
-        raise ValueError(f"speed_ms of shape {sp.shape} is not allowed: expected a non-empty "
-                         "1-D array of speeds (m/s)")
+    sp = speeds_ms(speed_ms, "speed_ms")  # the one speed check: (0, 600] km/h
     arrays = [np.asarray(x, dtype=float) for x in (k, c, alpha)]
     for name, x in zip(("k", "c", "alpha"), arrays):
         if x.ndim != 1 or x.shape != arrays[0].shape:

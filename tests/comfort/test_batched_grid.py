@@ -140,3 +140,12 @@ def test_stiff_laws_against_frequency_integration(c):
     vf, uf = m.variances(v, method="frequency")
     np.testing.assert_allclose(g.weighted[0, 0, 0], vf, rtol=1e-7)
     np.testing.assert_allclose(g.unweighted[0, 0], uf, rtol=1e-7)
+
+
+@pytest.mark.parametrize("bad", [[700 / 3.6], [0.0], [-10.0], [np.nan], [[50.0]], []])
+def test_grid_speeds_are_checked_like_every_public_speed(bad):
+    # the same (0, 600] km/h bound as nmv and sweep, in m/s
+    from ayd_ss.comfort.grid import grid_variances
+
+    with pytest.raises(ValueError, match="speed_ms"):
+        grid_variances(None, bad, [1e7], [5e5], [0.17])
