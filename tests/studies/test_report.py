@@ -23,7 +23,14 @@ from ayd_ss.cli import main
 from ayd_ss.model.modal import modal_analysis
 from ayd_ss.model.parameters import VehicleParameters
 from ayd_ss.studies.optimum import table3
-from ayd_ss.studies.report import FIGURES, LATERAL_FIGURES, ReportSettings, build_report
+from ayd_ss.studies.report import (
+    BLOW_OFF_FIGURE,
+    FIGURES,
+    LATERAL_FIGURES,
+    LAYOUT_FIGURE,
+    ReportSettings,
+    build_report,
+)
 from ayd_ss.studies.sweep import load_sweep, sweep
 
 
@@ -35,7 +42,8 @@ def report(tmp_path_factory):
     return out, code, time.perf_counter() - t0
 
 
-DRAWN = ReportSettings(speed_step_kmh=30.0, f_step_hz=0.2, n_c=7, dpi=50)
+DRAWN = ReportSettings(speed_step_kmh=30.0, f_step_hz=0.2, n_c=7, dpi=50,
+                       blow_off_v0=(0.005, 0.02))
 
 
 @pytest.fixture(scope="module")
@@ -55,8 +63,8 @@ def test_quick_report_runs_in_time(report, capsys):
 def test_quick_is_cheap_it_draws_and_stores_nothing_but_the_tables(report):
     out, _, _ = report
     assert not any(out.glob("*.png")) and not (out / "data").exists()
-    for name in ("table3.csv", "table3.md", "eigenfrequencies.csv", "report.md",
-                 "report.html"):
+    for name in ("table3.csv", "table3.md", "eigenfrequencies.csv", "blow_off.csv",
+                 "blow_off.md", "report.md", "report.html"):
         assert (out / name).is_file(), name
     assert "Not drawn" in (out / "report.md").read_text()
 
@@ -115,8 +123,8 @@ def test_index_shows_everything_with_captions(drawn):
     assert "Optimal damping c_opt (N s/m)" in md and "bounce" in md
     parser = _Imgs()
     parser.feed((out / "report.html").read_text())
-    expected = {**FIGURES, **LATERAL_FIGURES}
-    assert sorted(parser.src) == sorted(expected) and parser.captions == len(expected) == 14
+    expected = {**LAYOUT_FIGURE, **FIGURES, **LATERAL_FIGURES, **BLOW_OFF_FIGURE}
+    assert sorted(parser.src) == sorted(expected) and parser.captions == len(expected) == 17
     assert all((out / s).is_file() for s in parser.src)
 
 

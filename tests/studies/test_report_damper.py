@@ -10,7 +10,7 @@ from ayd_ss.studies.report import ReportSettings, build_report
 from ayd_ss.studies.sweep import load_sweep
 
 # coarse grids with figures and data (quick draws no figures)
-DRAWN = ReportSettings(speed_step_kmh=30.0, f_step_hz=0.2, n_c=7, dpi=50)
+DRAWN = ReportSettings(speed_step_kmh=30.0, f_step_hz=0.2, n_c=7, dpi=50, blow_off_v0=())
 
 
 def test_quick_report_with_a_user_damper(tmp_path):

@@ -7,8 +7,13 @@ paper's Figs 3-15 and Table 3; any other vehicle gets the same figures at the po
 its description) and writes, as each is made (an interruption keeps what is written):
 
 - ``fig03_psd_C.png`` ... ``fig15_alpha_effect.png``, PNG figures (not with ``quick``);
+- ``fig00_model_layout.png``, the side view of the report's vehicle (not with ``quick``);
 - ``table3.csv``, ``table3.md`` (optimal damping) and ``eigenfrequencies.csv``/``.md``
   (carbody modes without anti-yaw dampers);
+- for the reference vehicle, the blow-off study of nonlinear anti-yaw dampers
+  (:func:`ayd_ss.studies.blow_off_study.blow_off_study` with the settings' ``blow_off_*``):
+  ``blow_off.csv``/``.md``, ``data/blow_off_study.json`` and Figs 19-20 (NMV_z and hunting
+  speed against the blow-off velocity; the bifurcation curves);
 - ``data/*.nc``, the sweep datasets behind the figures (NetCDF);
 - ``report.md`` and ``report.html``, an index with one-line captions and links to every
   file, headed by the provenance: ayd_ss version, git commit, Python and library
@@ -35,12 +40,20 @@ from ..._threads import one_blas_thread
 from .._workers import process_pool, stop_pool
 from . import figures as F
 from . import study
-from .files import ReportFiles, provenance, report_conflicts, write_eigenfrequencies
+from .files import (
+    ReportFiles,
+    provenance,
+    report_conflicts,
+    write_blow_off,
+    write_eigenfrequencies,
+)
 from .html import write_index
 from .settings import (
+    BLOW_OFF_FIGURE,
     FIGURES,
     INDEX_FILES,
     LATERAL_FIGURES,
+    LAYOUT_FIGURE,
     MANIFEST,
     PER_POINT,
     USER_FIGURES,
@@ -52,7 +65,7 @@ from .settings import (
 )
 
 __all__ = ["ReportSettings", "ReportResult", "build_report", "report_conflicts", "FIGURES",
-           "USER_FIGURES", "LATERAL_FIGURES", "MANIFEST"]
+           "USER_FIGURES", "LATERAL_FIGURES", "LAYOUT_FIGURE", "BLOW_OFF_FIGURE", "MANIFEST"]
 
 
 @one_blas_thread  # small matrices throughout: BLAS threads only contend
@@ -154,6 +167,7 @@ def build_report(
     draw = st.figures
 
     show = progress if progress is not None else sys.stderr.isatty()
+    blow = default_vehicle and len(st.blow_off_v0) > 0  # the study models the paper's coach
     steps = ["eigenfrequencies", "PSD sweeps", "Figs 3-9", "Fig 6", "speed sweeps",
              "Figs 10-13, 15", "Table 3", "Fig 14", "index"]
     if damper is not None:
@@ -161,6 +175,8 @@ def build_report(
 
         law_statespace(damper, what="damper")  # fail before any work is done
         steps.insert(-1, "Figs 16-17 (user damper)")
+    if blow:
+        steps.insert(-1, "blow-off study, Figs 19-20")
     bar = tqdm(total=len(steps), desc="report", unit="step", disable=not show, leave=False)
     nworkers = jobs or os.cpu_count() or 1
     pool = process_pool(nworkers) if nworkers > 1 else None
@@ -174,6 +190,9 @@ def build_report(
     try:
         modes = study.eigenfrequencies(base)
         write_eigenfrequencies(files, modes, default_vehicle)
+        if draw:
+            who = "the paper's coach" if default_vehicle else "the report's vehicle (Provenance)"
+            files.figure(list(LAYOUT_FIGURE)[0], F.layout_figure(base, who))
         step(steps[0])
 
         psd = study.psd_sweeps(freqs, sw)
@@ -237,6 +256,16 @@ def build_report(
                              F.user_damper_index(user, sp, sp0, label, ctx))
                 files.figure("fig17_user_damper_psd.png",
                              F.user_damper_psd(user_psd, psd["psd_no_ayd"], label, ctx))
+            step(steps[-3 if blow else -2])
+
+        if blow:
+            bo = study.blow_off(st)
+            res.blow_off = bo
+            write_blow_off(files, bo)
+            if draw:
+                fig19, fig20 = BLOW_OFF_FIGURE
+                files.figure(fig19, F.blow_off_figure(bo))
+                files.figure(fig20, F.bifurcation_figure(bo))
             step(steps[-2])
 
         write_index(out, res, t3, modes, prov, quick, default_vehicle)

@@ -227,3 +227,56 @@ def design_map_figure(ds):
                  "C, 300 km/h, low-quality track (vertical model); lines: critical (hunting) "
                  "speed of the shipped coach's lateral model (docs/model.md, The lateral "
                  "model); hatched: critical speed below 400 km/h.")
+
+
+def layout_figure(vehicle, label: str):
+    """The model drawing of the report's own vehicle (:meth:`ayd_ss.Vehicle.plot_layout`)."""
+    ax = vehicle.plot_layout()
+    return ax.figure, (f"Side view of the model of {label}: carbody with its neutral fibre and "
+                       "output points, bogies, primary and secondary suspensions and the "
+                       "anti-yaw dampers at their mounting angle alpha = "
+                       f"{vehicle.alpha_deg:g} deg. Lengths, the bracket depth h and alpha are "
+                       "to scale; wheel, frame and suspension heights are schematic.")
+
+
+def _blow_off_dampers(bo) -> str:
+    s = bo.settings
+    return (f"bilinear anti-yaw dampers k_s = {s['k_s']:.3g} N/m, c1 = {s['c1']:.3g} N s/m, "
+            f"c2 = {s['c2']:.3g} N s/m, alpha = {s['alpha_deg']:g} deg")
+
+
+def blow_off_figure(bo):
+    """Fig. 19: NMV_z at C, B1, B2 and the hunting speed against the blow-off velocity."""
+    fig = bo.plot()
+    s = bo.settings
+    cap = ("" if s.get("max_blow_off_force_N") is None
+           else f"; blow-off force cap {1e-3 * s['max_blow_off_force_N']:g} kN")
+    return fig, (f"Left: NMV_z at C, B1, B2 (Gaussian equivalent linearisation, "
+                 f"{s['speed_kmh']:g} km/h, low-quality track) against the blow-off velocity "
+                 f"v0, dashed: the limit {s['nmv_limit']:g}. Right: hunting speed of the "
+                 f"paper's coach for a {s['perturbation_mm']:g} mm lateral perturbation "
+                 "(describing function), the linear critical speed and the target "
+                 f"{s['min_hunting_speed_kmh']:g} km/h (dashed). {_blow_off_dampers(bo)}"
+                 f"{cap}.")
+
+
+def bifurcation_figure(bo):
+    """Fig. 20: the hunting bifurcation curve (speed against amplitude) of each ``v0``."""
+    import matplotlib.pyplot as plt
+
+    from ...lateral.describing_function import plot_bifurcation
+
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    mm = bo.settings["perturbation_mm"]
+    for v0, m in zip(bo.v0, bo.maps):
+        plot_bifurcation(m, ax)
+        ax.lines[-1].set_label(f"v0 = {v0:.3g} m/s ({m.branch})")
+    ax.axhline(mm, color="k", ls=":", lw=1, label=f"{mm:g} mm perturbation")
+    ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    return fig, ("Hunting bifurcation curves of the paper's coach (describing function): "
+                 "the speed at which a limit cycle of the given lateral amplitude is neutral, "
+                 f"one curve per blow-off velocity v0 (at amplitude 0: the linear critical speed); "
+                 f"{_blow_off_dampers(bo)}. The hunting speed of Fig. 19 is each curve's lowest "
+                 f"speed at amplitudes up to {mm:g} mm (dotted line).")

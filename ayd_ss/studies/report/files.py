@@ -12,12 +12,18 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from ..._version import __version__
 from ..sweep import save_sweep
 from .settings import (
+    BLOW_OFF_DATA,
+    BLOW_OFF_FIGURE,
     DATA_FILES,
     FIGURES,
     INDEX_FILES,
+    LATERAL_FIGURES,
+    LAYOUT_FIGURE,
     MANIFEST,
     PARAMETERS,
     PER_POINT,
@@ -32,7 +38,7 @@ def planned(point_names) -> set[str]:
     """Every file name a report for these points may write (relative to its directory)."""
     names = set(TABLE_FILES) | set(INDEX_FILES) | set(USER_FIGURES)
     names |= {f"data/{n}" for n in DATA_FILES}
-    names |= set(FIGURES)
+    names |= set(FIGURES) | set(LATERAL_FIGURES) | set(LAYOUT_FIGURE) | set(BLOW_OFF_FIGURE)
     names |= {point_file(f, p) for f in PER_POINT for p in point_names}
     return names
 
@@ -155,6 +161,74 @@ def write_eigenfrequencies(files: ReportFiles, modes, default_vehicle: bool) -> 
     (out / "eigenfrequencies.md").write_text("\n".join(md) + "\n")
     files.wrote(out / "eigenfrequencies.md")
     return "\n".join(md)
+
+
+BLOW_OFF_COLUMNS = ("v0_m_per_s", "nmv_C", "nmv_B1", "nmv_B2", "estimated_error",
+                    "hunting_speed_kmh", "blow_off_force_N", "feasible")
+BLOW_OFF_HEADERS = ("Blow-off velocity v0 (m/s)", "NMV_z at C (-)", "NMV_z at B1 (-)",
+                    "NMV_z at B2 (-)", "Estimated error of the equivalent linearisation (%)",
+                    "Hunting speed, {} mm perturbation (km/h)", "Blow-off force c1 v0 (kN)",
+                    "In the design range")
+
+
+def blow_off_rows(bo) -> list[tuple[str, ...]]:
+    """The blow-off study's rows as the report shows them (readable units)."""
+    rows = []
+    for i, v in enumerate(bo.v0):
+        h = bo.hunting_speed_kmh[i]
+        rows.append((f"{v:.4g}", *(f"{bo.nmv[p][i]:.3f}" for p in ("C", "B1", "B2")),
+                     f"{100 * bo.estimated_error[i]:.1f}",
+                     "none up to the search limit" if not np.isfinite(h) else f"{h:.1f}",
+                     f"{1e-3 * bo.blow_off_force_N[i]:.2f}", "yes" if bo.feasible[i] else "no"))
+    return rows
+
+
+def blow_off_headers(bo) -> tuple[str, ...]:
+    mm = bo.settings.get("perturbation_mm")
+    return tuple(h.format(f"{mm:g}") for h in BLOW_OFF_HEADERS)
+
+
+def blow_off_range_text(bo) -> str:
+    """The design range in one sentence, with the constraints that set it."""
+    s = bo.settings
+    cap = ("" if s.get("max_blow_off_force_N") is None
+           else f", blow-off force <= {1e-3 * s['max_blow_off_force_N']:g} kN")
+    rng = bo.design_range
+    found = ("none on this grid" if rng is None
+             else f"v0 from {rng[0]:.4g} to {rng[1]:.4g} m/s")
+    return (f"Design range (NMV_z <= {s['nmv_limit']:g} at C, B1 and B2, hunting speed for a "
+            f"{s['perturbation_mm']:g} mm perturbation >= {s['min_hunting_speed_kmh']:g} "
+            f"km/h{cap}): {found}.")
+
+
+def write_blow_off(files: ReportFiles, bo) -> str:
+    """``blow_off.csv`` (full precision), ``blow_off.md`` and, with the data kept,
+    ``data/blow_off_study.json`` (:meth:`BlowOffStudy.to_dict`); returns the Markdown."""
+    out = files.out
+    with open(out / "blow_off.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(BLOW_OFF_COLUMNS)
+        for i, v in enumerate(bo.v0):
+            w.writerow([repr(float(v)), *(repr(float(bo.nmv[p][i])) for p in ("C", "B1", "B2")),
+                        repr(float(bo.estimated_error[i])), repr(float(bo.hunting_speed_kmh[i])),
+                        repr(float(bo.blow_off_force_N[i])), bool(bo.feasible[i])])
+    files.wrote(out / "blow_off.csv")
+    md = md_table(blow_off_headers(bo), blow_off_rows(bo), ["---:"] * 7 + [":---"])
+    md += ["", blow_off_range_text(bo)]
+    (out / "blow_off.md").write_text("\n".join(md) + "\n")
+    files.wrote(out / "blow_off.md")
+    if files.st.data:
+        path = out / "data" / BLOW_OFF_DATA
+        path.write_text(json.dumps(bo.to_dict(), indent=1))
+        files.wrote(path)
+    return "\n".join(md)
+
+
+def md_table(headers, rows, align) -> list[str]:
+    """A Markdown table (``align``: one ``:---`` or ``---:`` per column)."""
+    out = ["| " + " | ".join(headers) + " |", "|" + "|".join(align) + "|"]
+    out += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return out
 
 
 def git_commit() -> str | None:

@@ -6,8 +6,22 @@ from __future__ import annotations
 import html
 from pathlib import Path
 
-from .files import EIG_HEADERS
-from .settings import A_LOW, FIGURES, LATERAL_FIGURES, USER_FIGURES, ReportResult
+from .files import (
+    EIG_HEADERS,
+    blow_off_headers,
+    blow_off_range_text,
+    blow_off_rows,
+    md_table,
+)
+from .settings import (
+    A_LOW,
+    BLOW_OFF_FIGURE,
+    FIGURES,
+    LATERAL_FIGURES,
+    LAYOUT_FIGURE,
+    USER_FIGURES,
+    ReportResult,
+)
 
 TABLE3_HEADERS = ("Damper stiffness k (N/m)", "Point", "Optimal damping c_opt (N s/m)",
                   "Minimum NMV_z (-)", "NMV_z without anti-yaw dampers (-)",
@@ -32,12 +46,6 @@ def _table3_rows(t3) -> list[tuple[str, ...]]:
              f"{r.nmv_no_ayd:.3f}", f"{r.reduction_percent:.1f}") for r in t3.rows]
 
 
-def _md_table(headers, rows, align) -> list[str]:
-    out = ["| " + " | ".join(headers) + " |", "|" + "|".join(align) + "|"]
-    out += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
-    return out
-
-
 def _html_table(headers, rows, left=(0,)) -> str:
     def cell(tag, i, text):
         style = " style='text-align:left'" if i in left else ""
@@ -53,7 +61,10 @@ def _files_list(out: Path, res: ReportResult) -> list[tuple[str, str]]:
     """(relative name, what) of the data and table files written, for the links."""
     what = {"table3.csv": "Table 3, full precision (CSV)", "table3.md": "Table 3 (Markdown)",
             "eigenfrequencies.csv": "eigenfrequencies, full precision (CSV)",
-            "eigenfrequencies.md": "eigenfrequencies (Markdown)"}
+            "eigenfrequencies.md": "eigenfrequencies (Markdown)",
+            "blow_off.csv": "blow-off study, full precision (CSV)",
+            "blow_off.md": "blow-off study (Markdown)",
+            "data/blow_off_study.json": "blow-off study, every result and setting (JSON)"}
     rows = []
     for path in res.files:
         rel = path.relative_to(out).as_posix()
@@ -93,36 +104,85 @@ def write_index(out: Path, res: ReportResult, t3, modes, prov: dict, quick: bool
                  if default_vehicle else "")
     files = _files_list(out, res)
     named = {**FIGURES, **USER_FIGURES, **LATERAL_FIGURES}
+    own = {**LAYOUT_FIGURE, **BLOW_OFF_FIGURE}  # shown in their own sections
     shown = [(f, lab) for f, lab in named.items() if f in res.captions]
-    shown += [(f, f) for f in res.captions if f not in named]
+    shown += [(f, f) for f in res.captions if f not in named and f not in own]
+    layout = [(f, lab) for f, lab in LAYOUT_FIGURE.items() if f in res.captions]
+    blow_figs = [(f, lab) for f, lab in BLOW_OFF_FIGURE.items() if f in res.captions]
+    listed = layout + shown + blow_figs
+    bo = res.blow_off
+    if bo is not None:
+        s = bo.settings
+        bo_intro = (f"Nonlinear anti-yaw dampers of the paper's coach: a series spring k_s = "
+                    f"{s['k_s']:.3g} N/m with a bilinear dashpot, c1 = {s['c1']:.3g} N s/m up "
+                    f"to the blow-off velocity v0 and c2 = {s['c2']:.3g} N s/m above it, "
+                    f"alpha = {s['alpha_deg']:g} deg. NMV_z at {s['speed_kmh']:g} km/h on the "
+                    "low-quality track by Gaussian equivalent linearisation (its estimated "
+                    "error beside it; the nonlinear simulation is the check when it is "
+                    "large); hunting speed for a lateral perturbation of "
+                    f"{s['perturbation_mm']:g} mm by the describing function (linear, "
+                    "small-amplitude critical speed: "
+                    + ("none up to the search limit" if bo.linear_critical_speed_kmh is None
+                       else f"{bo.linear_critical_speed_kmh:.1f} km/h") + ").")
+        bo_range = blow_off_range_text(bo)
+        bo_rows = blow_off_rows(bo)
+        bo_head = blow_off_headers(bo)
+    else:
+        bo_intro = ("Not computed: the blow-off study models the paper's coach, and this "
+                    "report is of another vehicle." if not default_vehicle else
+                    "Not computed (no blow-off velocities in the settings).")
+
+    def fig_md(fname, label):
+        return [f"### {label}", "", f"[![{label}]({fname})]({fname})", "",
+                f"*{label}.* {res.captions[fname]}", ""]
+
+    def fig_html(f, lab):
+        return (f"<figure id='{html.escape(f)}'><a href='{html.escape(f)}'><img "
+                f"src='{html.escape(f)}' alt='{html.escape(lab)}' style='max-width:100%'></a>"
+                f"<figcaption><b>{html.escape(lab)}.</b> {html.escape(res.captions[f])}"
+                "</figcaption></figure>")
 
     # -- report.md ------------------------------------------------------------------------
     md = ["# ayd_ss report", "",
-          "Contents: [Provenance](#provenance) · [Eigenfrequencies](#eigenfrequencies) · "
-          "[Table 3](#table-3) · [Figures](#figures) · [Files](#files) · "
+          "Contents: [Provenance](#provenance) · [Model](#model) · "
+          "[Eigenfrequencies](#eigenfrequencies) · [Table 3](#table-3) · "
+          "[Blow-off velocity](#blow-off-velocity) · [Figures](#figures) · [Files](#files) · "
           "[HTML version](report.html)", "",
           "## Provenance", ""]
-    md += _md_table(PROV_HEADERS, [(k, f"`{v}`" if k == "command" else v)
+    md += md_table(PROV_HEADERS, [(k, f"`{v}`" if k == "command" else v)
                                    for k, v in prov_rows], [":---", ":---"])
     md += ["", "Vehicle parameters:", ""]
-    md += _md_table(PARAM_HEADERS, params, [":---", "---:", ":---", ":---"])
-    md += ["", intro, "", "## Eigenfrequencies", "",
+    md += md_table(PARAM_HEADERS, params, [":---", "---:", ":---", ":---"])
+    md += ["", intro, "", "## Model", ""]
+    for fname, label in layout:
+        md += fig_md(fname, label)
+    if not layout:
+        md += ["Not drawn (`--quick`).", ""]
+    md += ["## Eigenfrequencies", "",
            "Carbody eigenfrequencies without anti-yaw dampers. " + paper_eig, ""]
-    md += _md_table(EIG_HEADERS, eig_rows, [":---", "---:", "---:", "---:"])
+    md += md_table(EIG_HEADERS, eig_rows, [":---", "---:", "---:", "---:"])
     md += ["", "Files: [eigenfrequencies.csv](eigenfrequencies.csv), "
            "[eigenfrequencies.md](eigenfrequencies.md).", "", "## Table 3", "", t3_title, ""]
-    md += _md_table(TABLE3_HEADERS, t3_rows, ["---:", ":---", "---:", "---:", "---:", "---:"])
+    md += md_table(TABLE3_HEADERS, t3_rows, ["---:", ":---", "---:", "---:", "---:", "---:"])
     md += ["", "Files: [table3.csv](table3.csv), [table3.md](table3.md).", "",
-           "## Figures", ""]
+           "## Blow-off velocity", "", bo_intro, ""]
+    if bo is not None:
+        md += md_table(bo_head, bo_rows, ["---:"] * 7 + [":---"])
+        md += ["", bo_range, "", "Files: [blow_off.csv](blow_off.csv), "
+               "[blow_off.md](blow_off.md)" + (", [data/blow_off_study.json]"
+                                               "(data/blow_off_study.json)"
+                                               if (out / "data" / "blow_off_study.json")
+                                               in res.files else "") + ".", ""]
+        for fname, label in blow_figs:
+            md += fig_md(fname, label)
+    md += ["## Figures", ""]
     if not res.captions:
         md += ["Not drawn (`--quick`: coarse grids, no figures, no data files).", ""]
     for fname, label in shown:
-        cap = res.captions[fname]
-        md += [f"### {label}", "", f"[![{label}]({fname})]({fname})", "",
-               f"*{label}.* {cap}", ""]
+        md += fig_md(fname, label)
     md += ["## Files", ""]
     md += [f"- [{rel}]({rel}): {text}" for rel, text in files]
-    md += [f"- [{f}]({f}): {lab}" for f, lab in shown]
+    md += [f"- [{f}]({f}): {lab}" for f, lab in listed]
     (out / "report.md").write_text("\n".join(md) + "\n")
     res.files.append(out / "report.md")
 
@@ -139,15 +199,22 @@ def write_index(out: Path, res: ReportResult, t3, modes, prov: dict, quick: bool
     t3_html = _html_table(TABLE3_HEADERS, [tuple(html.escape(c) for c in row)
                                            for row in t3_rows], left=(1,))
     if shown:
-        body = "".join(
-            f"<figure id='{html.escape(f)}'><a href='{html.escape(f)}'><img "
-            f"src='{html.escape(f)}' alt='{html.escape(lab)}' style='max-width:100%'></a>"
-            f"<figcaption><b>{html.escape(lab)}.</b> {html.escape(res.captions[f])}"
-            "</figcaption></figure>" for f, lab in shown)
+        body = "".join(fig_html(f, lab) for f, lab in shown)
     else:
         body = "<p>Not drawn (--quick: coarse grids, no figures, no data files).</p>"
     file_items = "".join(f"<li>{link(rel)}: {html.escape(text)}</li>" for rel, text in files)
-    file_items += "".join(f"<li>{link(f)}: {html.escape(lab)}</li>" for f, lab in shown)
+    file_items += "".join(f"<li>{link(f)}: {html.escape(lab)}</li>" for f, lab in listed)
+    layout_html = ("".join(fig_html(f, lab) for f, lab in layout) if layout
+                   else "<p>Not drawn (--quick).</p>")
+    bo_html = f"<p>{html.escape(bo_intro)}</p>"
+    if bo is not None:
+        bo_files = [rel for rel in ("blow_off.csv", "blow_off.md", "data/blow_off_study.json")
+                    if out / rel in res.files]
+        bo_html += (_html_table(bo_head, [tuple(html.escape(c) for c in r) for r in bo_rows],
+                                left=(7,))
+                    + f"<p>{html.escape(bo_range)}</p><p>Files: "
+                    + ", ".join(link(r) for r in bo_files) + ".</p>"
+                    + "".join(fig_html(f, lab) for f, lab in blow_figs))
     page = f"""<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>ayd_ss report</title>
 <style>body{{font-family:sans-serif;max-width:1200px;margin:auto;padding:0 1em}}
@@ -155,13 +222,17 @@ table{{border-collapse:collapse;margin:0.5em 0}}
 td,th{{border:1px solid #aaa;padding:3px 10px;text-align:right}}
 th{{background:#f2f2f2}}figure{{margin:2em 0}}</style></head><body>
 <h1>ayd_ss report</h1>
-<p>Contents: <a href='#provenance'>Provenance</a> · <a href='#eigenfrequencies'>Eigenfrequencies</a>
-· <a href='#table-3'>Table 3</a> · <a href='#figures'>Figures</a> · <a href='#files'>Files</a>
+<p>Contents: <a href='#provenance'>Provenance</a> · <a href='#model'>Model</a>
+· <a href='#eigenfrequencies'>Eigenfrequencies</a> · <a href='#table-3'>Table 3</a>
+· <a href='#blow-off-velocity'>Blow-off velocity</a> · <a href='#figures'>Figures</a>
+· <a href='#files'>Files</a>
 · {link("report.md", "Markdown version")}</p>
 <h2 id="provenance">Provenance</h2>{prov_html}
 <p>Vehicle parameters:</p>
 {params_html}
 <p>{html.escape(intro).replace("*", "")}</p>
+<h2 id="model">Model</h2>
+{layout_html}
 <h2 id="eigenfrequencies">Eigenfrequencies</h2>
 <p>Carbody eigenfrequencies without anti-yaw dampers. {paper_eig}</p>
 {eig_html}
@@ -170,6 +241,8 @@ th{{background:#f2f2f2}}figure{{margin:2em 0}}</style></head><body>
 <p>{html.escape(t3_title)}</p>
 {t3_html}
 <p>Files: {link("table3.csv")}, {link("table3.md")}.</p>
+<h2 id="blow-off-velocity">Blow-off velocity</h2>
+{bo_html}
 <h2 id="figures">Figures</h2>
 {body}
 <h2 id="files">Files</h2>

@@ -36,6 +36,18 @@ LATERAL_FIGURES = {"fig18_stability_comfort.png": "Fig. 18 (stability-comfort tr
 """Beyond the paper, full report of the reference vehicle: the anti-yaw damper's design map
 (critical speed of the lateral model against NMV_z)."""
 
+LAYOUT_FIGURE = {"fig00_model_layout.png": "Model layout"}
+"""The side view of the report's own vehicle (:meth:`ayd_ss.Vehicle.plot_layout`), shown at
+the top of the report."""
+
+BLOW_OFF_FIGURE = {"fig19_blow_off.png": "Fig. 19 (blow-off velocity)",
+                   "fig20_hunting_bifurcation.png": "Fig. 20 (hunting bifurcation)"}
+"""Beyond the paper, report of the reference vehicle: NMV_z and the hunting speed against the
+blow-off velocity of nonlinear anti-yaw dampers (:mod:`ayd_ss.studies.blow_off_study`)."""
+
+BLOW_OFF_TABLES = ("blow_off.csv", "blow_off.md")
+BLOW_OFF_DATA = "blow_off_study.json"
+
 DESIGN_MAP_POINTS = 11
 """Points per axis of the Fig. 18 design map (log grids of k and c): fine enough for smooth
 contours of NMV_z and of the critical speed (5 gave jagged ones)."""
@@ -47,8 +59,10 @@ contours tolerate; ``ayd-ss stability`` scans finer."""
 
 DATA_FILES = ("psd_k_c.nc", "psd_no_ayd.nc", "psd_k.nc", "psd_c.nc", "psd_alpha.nc",
               "modal_k_c.nc", "nmv_speed_k_c_alpha.nc", "nmv_speed_no_ayd.nc",
-              "nmv_vs_c_300kmh.nc", "nmv_speed_user_damper.nc", "psd_user_damper.nc")
-TABLE_FILES = ("eigenfrequencies.csv", "eigenfrequencies.md", "table3.csv", "table3.md")
+              "nmv_vs_c_300kmh.nc", "nmv_speed_user_damper.nc", "psd_user_damper.nc",
+              BLOW_OFF_DATA)
+TABLE_FILES = ("eigenfrequencies.csv", "eigenfrequencies.md", "table3.csv", "table3.md",
+               *BLOW_OFF_TABLES)
 INDEX_FILES = ("report.md", "report.html")
 MANIFEST = ".ayd_ss-report.json"
 """The report's list of the files it owns (relative to the output directory)."""
@@ -95,6 +109,21 @@ class ReportSettings:
         Draw the PNG figures (drawing is most of a coarse report's time).
     data : bool
         Write the sweep datasets to ``data/*.nc`` (a NetCDF-4 file costs about 0.1 s).
+    blow_off_v0 : tuple of float
+        Blow-off velocities of the blow-off study (m/s); empty: no blow-off section.
+    blow_off_k_s, blow_off_c1, blow_off_c2 : float
+        The nonlinear dampers' series stiffness (N/m) and dashpot slopes below and above
+        the blow-off velocity (N s/m).
+    blow_off_speed_kmh : float
+        Running speed of the blow-off study's comfort evaluation (km/h).
+    blow_off_nmv_limit : float
+        Largest acceptable NMV_z at every point (-).
+    blow_off_min_hunting_kmh : float
+        Required hunting speed for the perturbation (km/h).
+    blow_off_perturbation_mm : float
+        Lateral perturbation of the hunting speed (mm).
+    blow_off_max_force_N : float or None
+        Largest acceptable blow-off force ``c1 v0`` (N); None: no cap.
     """
 
     speed_step_kmh: float = 1.0
@@ -104,13 +133,33 @@ class ReportSettings:
     dpi: int = 110
     figures: bool = True
     data: bool = True
+    blow_off_v0: tuple[float, ...] = tuple(float(v) for v in np.geomspace(0.002, 0.1, 9))
+    blow_off_k_s: float = 1e7
+    blow_off_c1: float = 5e5
+    blow_off_c2: float = 5e4
+    blow_off_speed_kmh: float = 250.0
+    blow_off_nmv_limit: float = 1.6
+    blow_off_min_hunting_kmh: float = 400.0
+    blow_off_perturbation_mm: float = 3.0
+    blow_off_max_force_N: float | None = 15000.0
 
     @classmethod
     def quick(cls) -> ReportSettings:
         """Coarse grids, no figures, no data files: a smoke test of every computation in
-        well under a quarter of the full report's time (not a faithful reproduction)."""
+        well under a quarter of the full report's time (not a faithful reproduction); the
+        blow-off study at two velocities, one on each side of the knee."""
         return cls(speed_step_kmh=10.0, f_step_hz=0.1, n_c=13, dpi=60, figures=False,
-                   data=False)
+                   data=False, blow_off_v0=(0.005, 0.02))
+
+    def blow_off_kwargs(self) -> dict:
+        """The keywords of :func:`ayd_ss.studies.blow_off_study.blow_off_study` besides
+        ``v0_values`` (the report's track and mounting angle, alpha = 10 deg)."""
+        return {"k_s": self.blow_off_k_s, "c1": self.blow_off_c1, "c2": self.blow_off_c2,
+                "speed_kmh": self.blow_off_speed_kmh, "track": TRACK, "alpha_deg": 10.0,
+                "nmv_limit": self.blow_off_nmv_limit,
+                "min_hunting_speed_kmh": self.blow_off_min_hunting_kmh,
+                "perturbation_mm": self.blow_off_perturbation_mm,
+                "max_blow_off_force_N": self.blow_off_max_force_N}
 
     def speeds(self) -> np.ndarray:
         lo, hi = self.speed_range_kmh
@@ -134,6 +183,7 @@ class ReportResult:
     files: list[Path] = field(default_factory=list)
     captions: dict[str, str] = field(default_factory=dict)
     table3: object = None
+    blow_off: object = None
     seconds: float = 0.0
     removed: list[Path] = field(default_factory=list)
 

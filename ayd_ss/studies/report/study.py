@@ -90,3 +90,11 @@ def design_map_data(n: int = DESIGN_MAP_POINTS):
 
     return design_map(np.geomspace(1e6, 1e8, n), np.geomspace(1e5, 5e6, n), speed_kmh=300.0,
                       point="C", step_kmh=DESIGN_MAP_STEP_KMH)
+
+
+def blow_off(st):
+    """The blow-off study of the paper's coach with the settings' nonlinear dampers
+    (:func:`ayd_ss.studies.blow_off_study.blow_off_study`; Fig. 19 and its table)."""
+    from ..blow_off_study import blow_off_study
+
+    return blow_off_study(list(st.blow_off_v0), **st.blow_off_kwargs())
