@@ -249,6 +249,10 @@ def blow_off_figure(bo):
     """Fig. 19: NMV_z at C, B1, B2 and the hunting speed against the blow-off velocity."""
     fig = bo.plot()
     s = bo.settings
+    rng = bo.design_range
+    if rng is not None:  # shade it on both panels
+        for ax in fig.axes:
+            ax.axvspan(*rng, color="C2", alpha=0.12, lw=0)
     cap = ("" if s.get("max_blow_off_force_N") is None
            else f"; blow-off force cap {1e-3 * s['max_blow_off_force_N']:g} kN")
     return fig, (f"Left: NMV_z at C, B1, B2 (Gaussian equivalent linearisation, "
@@ -256,8 +260,8 @@ def blow_off_figure(bo):
                  f"v0, dashed: the limit {s['nmv_limit']:g}. Right: hunting speed of the "
                  f"paper's coach for a {s['perturbation_mm']:g} mm lateral perturbation "
                  "(describing function), the linear critical speed and the target "
-                 f"{s['min_hunting_speed_kmh']:g} km/h (dashed). {_blow_off_dampers(bo)}"
-                 f"{cap}.")
+                 f"{s['min_hunting_speed_kmh']:g} km/h (dashed). Shaded: the design range "
+                 f"(Table: Blow-off velocity). {_blow_off_dampers(bo)}{cap}.")
 
 
 def bifurcation_figure(bo):
