@@ -19,15 +19,17 @@ from ._common import (
     vehicle_file_from_args,
 )
 
-HELP = "reproduce the paper: Figs 3-15 (PNG), Table 3 (CSV, Markdown), report.md/.html"
+HELP = ("reproduce the paper: Figs 3-15 (PNG), Table 3 (CSV, Markdown), report.md/.html, with "
+        "the model drawing and (reference vehicle) the blow-off study of nonlinear anti-yaw "
+        "dampers")
 
 
 def register(sub) -> None:
     p = sub.add_parser("report", help=HELP, description=HELP)
     p.add_argument("--out", required=True, metavar="DIR", help="output directory")
     p.add_argument("--quick", action="store_true",
-                   help="coarse grids and no figures (a smoke test in seconds, not a "
-                        "faithful reproduction)")
+                   help="coarse grids, no figures, the blow-off study at two velocities (a "
+                        "smoke test in seconds, not a faithful reproduction)")
     p.add_argument("--jobs", type=int, default=None, metavar="N",
                    help="worker processes (default: all cores; 1 runs in this process)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
