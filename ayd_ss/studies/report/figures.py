@@ -261,7 +261,7 @@ def blow_off_figure(bo):
                  f"paper's coach for a {s['perturbation_mm']:g} mm lateral perturbation "
                  "(describing function), the linear critical speed and the target "
                  f"{s['min_hunting_speed_kmh']:g} km/h (dashed). Shaded: the design range "
-                 f"(Table: Blow-off velocity). {_blow_off_dampers(bo)}{cap}.")
+                 f"(table of the section). Dampers: {_blow_off_dampers(bo)}{cap}.")
 
 
 def bifurcation_figure(bo):
