@@ -146,7 +146,12 @@ from .model.vehicle_file import data_path, load_vehicle, save_vehicle
 
 # isort: split
 # -- errors ----------------------------------------------------------------------------------
-from ._validation import ConvergenceError, NumericalAccuracyWarning, UnstableSystemError
+from ._validation import (
+    ConvergenceError,
+    NumericalAccuracyError,
+    NumericalAccuracyWarning,
+    UnstableSystemError,
+)
 from .dampers import PassivityWarning, StiffLawError
 
 __all__ = [
@@ -186,7 +191,8 @@ __all__ = [
     "read_psd_csv", "read_profile_csv", "read_damper_csv", "load_damper_file",
     "save_damper_file", "save_fit", "sample_data_path",
     # errors
-    "ConvergenceError", "UnstableSystemError", "NumericalAccuracyWarning", "PassivityWarning",
+    "ConvergenceError", "UnstableSystemError", "NumericalAccuracyWarning", "NumericalAccuracyError",
+    "PassivityWarning",
     "StiffLawError",
 ]
 

@@ -95,6 +95,12 @@ class NumericalAccuracyWarning(UserWarning):
     much."""
 
 
+class NumericalAccuracyError(ValueError):
+    """A result's own error estimate exceeds the tolerance (``Policy.accuracy_limit``): it is
+    refused rather than returned; the message names the estimate, the tolerance and a remedy.
+    """
+
+
 class ConvergenceError(RuntimeError):
     """A numerical procedure did not reach its accuracy target."""
 

@@ -55,6 +55,11 @@ class Policy:
         Largest ``|eigenvalue|`` (rad/s) above which exact variances are reported as
         inaccurate (:class:`~ayd_ss.NumericalAccuracyWarning`): both exact routes lose
         about ``1e-14 x`` that rate in relative accuracy.
+    accuracy_limit : float
+        Largest error estimate (relative, of a variance) of an exact-method result that is
+        returned; above it the result is refused (:class:`~ayd_ss.NumericalAccuracyError`).
+        The estimate is an upper bound with a margin (:func:`ayd_ss.comfort.closed_form.
+        error_estimate`); ``inf`` turns the refusal off.
     chunk : int
         Configurations per vectorised block of :func:`ayd_ss.nmv_many` (working memory
         of a few MB).
@@ -66,16 +71,20 @@ class Policy:
     pole_sep: float = 1e-3
     track_pole_sep: float = 2e-4
     stiff_rate: float = 2e9
+    accuracy_limit: float = 1e-3
     chunk: int = 1024
     grid_points: int = 8192
 
     def __post_init__(self) -> None:
-        for name in ("cond_limit", "pole_sep", "track_pole_sep", "stiff_rate"):
+        for name in ("cond_limit", "pole_sep", "track_pole_sep", "stiff_rate",
+                     "accuracy_limit"):
             value = getattr(self, name)
+            finite = name != "accuracy_limit"  # inf: no refusal
             if isinstance(value, bool) or not isinstance(value, (int, float)) \
-                    or not (value >= 0 and math.isfinite(value)):
-                raise ValueError(f"{name}={value!r} is not allowed: expected a finite "
-                                 "number >= 0")
+                    or not (value >= 0 and (math.isfinite(value) or not finite)) \
+                    or (not finite and value == 0):
+                expected = "a finite number >= 0" if finite else "a number > 0 (inf allowed)"
+                raise ValueError(f"{name}={value!r} is not allowed: expected {expected}")
             object.__setattr__(self, name, float(value))
         for name in ("chunk", "grid_points"):
             value = getattr(self, name)

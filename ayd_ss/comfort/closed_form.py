@@ -27,7 +27,7 @@ import scipy.linalg as sla
 from ..options import Policy
 from .h2 import shaped_paths
 
-__all__ = ["modal_form", "vehicle_ok", "track_ok", "track_filter", "is_stiff",
+__all__ = ["modal_form", "error_estimate", "vehicle_ok", "track_ok", "track_filter", "is_stiff",
            "stack_variances", "grid_block",
            "grid_terms", "grid_speed_parts", "closed_form_applies", "track_coefficients",
            "run_blocks"]
@@ -57,6 +57,49 @@ def vehicle_ok(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy) -> np.nda
         sep = (np.abs(lam[:, :, None] - mu) / np.maximum(np.abs(mu), 1.0)).min(axis=(1, 2))
         ok &= sep >= policy.pole_sep
     return ok
+
+
+def error_estimate(lam: np.ndarray, cond: float | None = None) -> float:
+    """Upper bound, with a margin, of the relative rounding error of an exact-method variance.
+
+    Parameters
+    ----------
+    lam : ndarray
+        The vehicle's eigenvalues.
+    cond : float, optional
+        1-norm condition number of the eigenvector matrix, for the closed form; None for the
+        Gramian + ``expm`` route.
+
+    Returns
+    -------
+    float
+        Closed form: ``eps cond(V) r`` with the spread of time scales
+        ``r = |lambda|_max / |lambda|_min``. Gramian route: ``max(10 eps r^3, 1e-11)``.
+
+    Notes
+    -----
+    The residues of the pole-residue sum carry the eigenvector error ``eps cond(V)``, and
+    the sum cancels terms as large as ``r`` times the result. The Gramian route's Lyapunov
+    equation and ``expm`` lose accuracy faster with the spread (measured up to ``0.6 eps
+    r^3``, on a carbody bending mode made very stiff and light) and have a floor near
+    1e-12. Against frequency integration on a grid that resolves every pole
+    (benchmarks/error_estimate_check.py: parameters at the edges of their ranges, stiff
+    damper laws), the closed form's bound exceeds the actual difference by a factor 7 to
+    300 where that difference is measurable; the Gramian route's by 1.2 and more, and it
+    refuses some accurate stiff-law results (a conservative bound).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> f"{error_estimate(np.array([-1.0, -1e4]), 100.0):.1e}"
+    '2.2e-10'
+    """
+    mag = np.abs(np.asarray(lam))
+    spread = float(mag.max() / max(float(mag.min()), 1e-300))
+    eps = float(np.finfo(float).eps)
+    if cond is None:
+        return max(10 * eps * spread ** 3, 1e-11)
+    return eps * float(cond) * spread
 
 
 def track_filter(a1: np.ndarray, a2: np.ndarray, policy: Policy):
@@ -162,7 +205,8 @@ def modal_form(plant, lam, V, wab_modal, policy: Policy):
     direct = np.zeros((2 * npt, nw))
     direct[npt:] = d
     paths = shaped_paths(poles, res, direct, np.concatenate([v_mirror * w_mirror, v_mirror]))
-    return {"paths": paths, "npt": npt, "poles": poles[None, :], "policy": policy}
+    return {"paths": paths, "npt": npt, "poles": poles[None, :], "policy": policy,
+            "error": error_estimate(lam, cond)}
 
 
 def closed_form_applies(spec) -> bool:

@@ -11,7 +11,6 @@ builds one.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import lru_cache
@@ -19,7 +18,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .._validation import NumericalAccuracyWarning, check_stable, one_of
+from .._validation import check_stable, one_of
 from ..options import Policy
 from ..weighting.filters import WEIGHTINGS, wab_matrices
 from .closed_form import modal_form
@@ -94,11 +93,6 @@ def prepare(plant: Plant, weighting: str, policy: Policy) -> PreparedPlant:
     UnstableSystemError
         If the vehicle is not asymptotically stable (no variance exists).
 
-    Warns
-    -----
-    NumericalAccuracyWarning
-        For an eigenvalue above ``policy.stiff_rate``.
-
     Examples
     --------
     >>> from ayd_ss import Vehicle
@@ -111,22 +105,7 @@ def prepare(plant: Plant, weighting: str, policy: Policy) -> PreparedPlant:
     weighting = one_of("weighting", weighting, WEIGHTINGS)
     lam, V = np.linalg.eig(plant.A)
     check_stable(plant.A, "the vehicle", eigenvalues=lam)
-    _warn_if_stiff(lam, policy)
     wab, wab_modal = weighting_modal(weighting)
     modal = modal_form(plant, lam, V, wab_modal, policy)
     return PreparedPlant(plant, weighting, wab,
                          None if modal is None else MappingProxyType(modal), policy)
-
-
-def _warn_if_stiff(lam: np.ndarray, policy: Policy) -> None:
-    # Both exact routes (closed form and Gramian + expm) lose about 1e-14 x max|lambda|
-    # relative accuracy when a law relaxes far faster than the vehicle moves: measured
-    # 1.5e-7 at 1e8 rad/s, 1.7e-6 at 1e9 and 8.5e-5 at 1e10 (Maxwell k/c = 1e8 ... 1e10,
-    # against frequency integration and the dashpot limit). Slow poles do no such harm.
-    fastest = float(np.abs(lam).max())
-    if fastest > policy.stiff_rate:
-        warnings.warn(
-            f"the vehicle has an eigenvalue of magnitude {fastest:.2e} rad/s: exact variances "
-            f"are accurate to only about {1e-14 * fastest:.0e} relative; a law this stiff is "
-            "better modelled by its stiff limit (e.g. a Maxwell element with k/c >> 1e6 1/s "
-            "as a dashpot, KelvinVoigt(k=0, c))", NumericalAccuracyWarning, stacklevel=4)

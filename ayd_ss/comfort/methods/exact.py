@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..._validation import NumericalAccuracyError, NumericalAccuracyWarning
 from ...options import DEFAULT_POLICY
 from .. import closed_form as _cf
 from ..caches import byte_bounded
@@ -223,4 +224,31 @@ def exact_variances(prepared: PreparedPlant, speeds: np.ndarray, spectrum, *, pa
             vw[ok], vu[ok] = _closed_batch(modal, g[ok], a1[ok], a2[ok], taus[ok])
         for i in np.flatnonzero(~ok):  # rare: the robust path, one speed at a time
             vw[i], vu[i] = gramian_variances(prepared, float(sp[i]), spectrum, taus[i])
+    _check_accuracy(prepared, bool(ok.any()), not ok.all())
     return vw, vu
+
+
+def _check_accuracy(prepared: PreparedPlant, closed: bool, gramian: bool) -> None:
+    """Refuse (above ``policy.accuracy_limit``) or flag (above a hundredth of it) the
+    variances by the error estimate of the routes used
+    (:func:`ayd_ss.comfort.closed_form.error_estimate`)."""
+    policy = prepared.policy
+    est = prepared.modal["error"] if closed else 0.0
+    if est * 1e2 <= policy.accuracy_limit and not gramian:
+        return  # the usual case: the closed form's estimate is held by the modal form
+    lam = np.linalg.eigvals(prepared.plant.A)
+    if gramian:
+        est = max(est, _cf.error_estimate(lam))
+    if est * 1e2 <= policy.accuracy_limit:
+        return
+    mag = np.abs(lam)
+    what = (f"the exact method's error estimate {est:.1e} (relative, of a variance) "
+            f"{'exceeds' if est > policy.accuracy_limit else 'is within'} the tolerance "
+            f"accuracy_limit={policy.accuracy_limit:g}: the vehicle's poles span "
+            f"{mag.min():.2g} to {mag.max():.2g} rad/s")
+    if est > policy.accuracy_limit:
+        raise NumericalAccuracyError(
+            f"{what}; use method='frequency', or bring the fastest or slowest mode closer to "
+            "the others (a stiffer-than-needed or very light part, a very soft suspension)")
+    warnings.warn(what, NumericalAccuracyWarning, stacklevel=5)
+
