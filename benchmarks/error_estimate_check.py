@@ -108,10 +108,10 @@ def main() -> None:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             model = ComfortModel(veh)
-        lam = np.linalg.eigvals(model.plant.A)
-        routes = {"closed": ({}, model.prepared.modal["error"]
-                             if model.prepared.modal is not None else error_estimate(lam)),
-                  "gramian": ({"cond_limit": 0.0}, error_estimate(lam))}
+        lam, vec = np.linalg.eig(model.plant.A)
+        cond = float(np.linalg.cond(vec, 1))
+        routes = {"closed": ({}, error_estimate(lam, cond)),
+                  "gramian": ({"cond_limit": 0.0}, error_estimate(lam, cond, True))}
         for kmh in SPEEDS_KMH:
             v = kmh / 3.6
             ref, change = reference_variances(model, v)

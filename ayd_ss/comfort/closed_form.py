@@ -59,34 +59,37 @@ def vehicle_ok(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy) -> np.nda
     return ok
 
 
-def error_estimate(lam: np.ndarray, cond: float | None = None) -> float:
+def error_estimate(lam: np.ndarray, cond: float, gramian: bool = False) -> float:
     """Upper bound, with a margin, of the relative rounding error of an exact-method variance.
 
     Parameters
     ----------
     lam : ndarray
         The vehicle's eigenvalues.
-    cond : float, optional
-        1-norm condition number of the eigenvector matrix, for the closed form; None for the
-        Gramian + ``expm`` route.
+    cond : float
+        1-norm condition number of its eigenvector matrix (inf if singular).
+    gramian : bool
+        For the Gramian + ``expm`` route rather than the closed form.
 
     Returns
     -------
     float
-        Closed form: ``eps cond(V) r`` with the spread of time scales
-        ``r = |lambda|_max / |lambda|_min``. Gramian route: ``max(10 eps r^3, 1e-11)``.
+        With the spread of time scales ``r = |lambda|_max / max(|lambda|_min, 1 rad/s)``:
+        closed form ``eps cond r``; Gramian route ``max(10 eps min(cond, r) r^2, 1e-11)``.
 
     Notes
     -----
-    The residues of the pole-residue sum carry the eigenvector error ``eps cond(V)``, and
-    the sum cancels terms as large as ``r`` times the result. The Gramian route's Lyapunov
+    The residues of the pole-residue sum carry the eigenvector error ``eps cond``, and the
+    sum cancels terms as large as ``r`` times the result. The Gramian route's Lyapunov
     equation and ``expm`` lose accuracy faster with the spread (measured up to ``0.6 eps
-    r^3``, on a carbody bending mode made very stiff and light) and have a floor near
-    1e-12. Against frequency integration on a grid that resolves every pole
+    r^3`` on a very stiff, light carbody bending mode, where ``cond > r``) and have a
+    floor near 1e-12. Poles slower than 1 rad/s (a weak spring in series with a damper)
+    count as 1 rad/s: they lie below the comfort band and cost no accuracy. Against
+    frequency integration on a grid that resolves every pole
     (benchmarks/error_estimate_check.py: parameters at the edges of their ranges, stiff
-    damper laws), the closed form's bound exceeds the actual difference by a factor 7 to
-    300 where that difference is measurable; the Gramian route's by 1.2 and more, and it
-    refuses some accurate stiff-law results (a conservative bound).
+    damper laws), the bound exceeds the actual difference wherever that difference is
+    measurable; on the Gramian route it is conservative (it refuses some accurate
+    stiff-law and stiff-carbody results).
 
     Examples
     --------
@@ -95,10 +98,10 @@ def error_estimate(lam: np.ndarray, cond: float | None = None) -> float:
     '2.2e-10'
     """
     mag = np.abs(np.asarray(lam))
-    spread = float(mag.max() / max(float(mag.min()), 1e-300))
+    spread = float(mag.max() / max(float(mag.min()), 1.0))
     eps = float(np.finfo(float).eps)
-    if cond is None:
-        return max(10 * eps * spread ** 3, 1e-11)
+    if gramian:
+        return max(10 * eps * min(float(cond), spread) * spread ** 2, 1e-11)
     return eps * float(cond) * spread
 
 

@@ -72,7 +72,8 @@ def test_gramian_estimate_bounds_the_real_error(name):
     ref, change = check.reference_variances(model, V)
     actual = _actual(model, ref)
     assert actual > 10 * change
-    assert error_estimate(np.linalg.eigvals(model.plant.A)) >= actual
+    lam, vec = np.linalg.eig(model.plant.A)
+    assert error_estimate(lam, np.linalg.cond(vec, 1), gramian=True) >= actual
 
 
 def test_former_estimate_understated_the_error():

@@ -229,17 +229,19 @@ def exact_variances(prepared: PreparedPlant, speeds: np.ndarray, spectrum, *, pa
 
 
 def _check_accuracy(prepared: PreparedPlant, closed: bool, gramian: bool) -> None:
-    """Refuse (above ``policy.accuracy_limit``) or flag (above a hundredth of it) the
+    """Refuse (above ``policy.accuracy_limit``) or flag (above a tenth of it) the
     variances by the error estimate of the routes used
     (:func:`ayd_ss.comfort.closed_form.error_estimate`)."""
     policy = prepared.policy
     est = prepared.modal["error"] if closed else 0.0
-    if est * 1e2 <= policy.accuracy_limit and not gramian:
+    if est * 10 <= policy.accuracy_limit and not gramian:
         return  # the usual case: the closed form's estimate is held by the modal form
-    lam = np.linalg.eigvals(prepared.plant.A)
+    lam, V = np.linalg.eig(prepared.plant.A)
     if gramian:
-        est = max(est, _cf.error_estimate(lam))
-    if est * 1e2 <= policy.accuracy_limit:
+        with np.errstate(all="ignore"):
+            cond = float(np.linalg.cond(V, 1))
+        est = max(est, _cf.error_estimate(lam, cond if np.isfinite(cond) else np.inf, True))
+    if est * 10 <= policy.accuracy_limit:
         return
     mag = np.abs(lam)
     what = (f"the exact method's error estimate {est:.1e} (relative, of a variance) "
