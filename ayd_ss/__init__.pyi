@@ -192,6 +192,7 @@ from .io.vehicle_file import (
 # -- errors ----------------------------------------------------------------------------------
 from ._validation import (
     ConvergenceError as ConvergenceError,
+    NumericalAccuracyError as NumericalAccuracyError,
     NumericalAccuracyWarning as NumericalAccuracyWarning,
     UnstableSystemError as UnstableSystemError,
 )
@@ -243,7 +244,8 @@ __all__ = [
     "read_psd_csv", "read_profile_csv", "read_damper_csv", "load_damper_file",
     "save_damper_file", "save_fit", "sample_data_path",
     # errors
-    "ConvergenceError", "UnstableSystemError", "NumericalAccuracyWarning", "PassivityWarning",
+    "ConvergenceError", "UnstableSystemError", "NumericalAccuracyError",
+    "NumericalAccuracyWarning", "PassivityWarning",
     "StiffLawError",
     "EquivalentLinearWarning", "SweepExistsError",
 ]
