@@ -139,6 +139,7 @@ def neutral_cycle(
     step_kmh: float = 5.0,
     tol: float = TOLERANCE,
     start: dict | None = None,
+    _searches: dict | None = None,
 ) -> HuntingPoint:
     """The describing-function cycle of a given size.
 
@@ -176,14 +177,23 @@ def neutral_cycle(
     k_s = law.k_s
     vmin = 10.0
     acc = Anderson(3)
+    searches = {} if _searches is None else _searches
+
+    def search(veh, vmin):
+        # the same dampings give the same search: a map's amplitudes below the knee all
+        # search the small-amplitude vehicle (about 1 s each)
+        key = (tuple(c[n] for n in names), vmin, float(max_speed_kmh), float(step_kmh))
+        if key not in searches:
+            searches[key] = critical_speed(veh, max_speed_kmh=max_speed_kmh,
+                                           min_speed_kmh=vmin, step_kmh=step_kmh)
+        return searches[key]
+
     for it in range(1, MAX_ITERATIONS + 1):
         veh = lateral_vehicle_with_dampings(vehicle, c)
-        res = critical_speed(veh, max_speed_kmh=max_speed_kmh, min_speed_kmh=vmin,
-                             step_kmh=step_kmh)
+        res = search(veh, vmin)
         if res.unstable_at_min_speed and vmin > 10.0:
             vmin = 10.0
-            res = critical_speed(veh, max_speed_kmh=max_speed_kmh, min_speed_kmh=vmin,
-                                 step_kmh=step_kmh)
+            res = search(veh, vmin)
         if res.critical_speed_kmh is None:
             return HuntingPoint(amplitude_m or math.nan, None, None, None, c, {}, it,
                                 "", None)
@@ -328,9 +338,10 @@ def hunting_amplitude_map(
     vlin = lin.critical_speed_kmh
     pts = []
     start = None
+    searches: dict = {}  # critical-speed searches by dampings, shared by the amplitudes
     for a in amps:
         p = neutral_cycle(vehicle, amplitude_m=1e-3 * float(a), max_speed_kmh=max_speed_kmh,
-                          step_kmh=step_kmh, start=start)
+                          step_kmh=step_kmh, start=start, _searches=searches)
         if p.speed_kmh is not None:
             start = p.c_eq
         pts.append(p)
