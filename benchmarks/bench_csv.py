@@ -1,4 +1,4 @@
-"""Peak memory (and time) of reading a 1-hour, 1 kHz acceleration CSV (issue 13.3).
+"""Peak memory (and time) of reading a 1-hour, 1 kHz acceleration CSV.
 
 Writes the record (3.6 million rows, ``time_s,accel_z_m_per_s2``) to a temporary
 directory, then reads it in a fresh interpreter and prints that process's peak resident

@@ -10,7 +10,7 @@ No thread variable is needed: the sweep limits BLAS to one thread in its tasks i
 (:mod:`ayd_ss._threads`), so the figures are those of a user who sets nothing. The
 environment's ``OPENBLAS_NUM_THREADS`` and ``OMP_NUM_THREADS`` are printed.
 
-The grid is issue 15's example: 50 k (1e6 to 1e8 N/m) x 50 c (1e4 to 5e6 N s/m) x 8 alpha
+The grid is the design-scale example: 50 k (1e6 to 1e8 N/m) x 50 c (1e4 to 5e6 N s/m) x 8 alpha
 (0 to 35 deg) x 50 speeds (50 to 350 km/h), exact method, NMV at three points: 1e6
 configuration-speed points (3e6 NMV values). Every case runs in a fresh subprocess, so
 each peak memory is that case's own:

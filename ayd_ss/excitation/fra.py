@@ -7,8 +7,8 @@ Literature form (one-sided, ``Omega`` in rad/m, ``S`` in cm^2/(rad/m))::
 with ``A_v`` = 1.2107, 1.0181, 0.6816, 0.5376, 0.2095, 0.0339 cm^2 rad/m for classes 1-6
 (class 6 the best). These are the SI values of the FRA spectra (Hamid & Yang, 1981; Fries &
 Coffey, 1990) as tabulated by Zhai, *Vehicle-Track Coupled Dynamics* (Springer, 2020),
-ch. 3, and widely used since; the search tool of this project found no primary text to check
-them against, so they are taken from those secondary sources.
+ch. 3, and widely used since; no primary text was available to check them against, so they
+are taken from those secondary sources.
 
 **The normalisation is not settled by any public source we could read.** The one public
 implementation found (StemVibrations/vehicle_models, ``UVEC/uvec_ten_dof_vehicle_2D/
