@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib
 import sys
+import warnings
 
 from ._common import CliError, OneLineParser, cli_message
 
@@ -51,7 +52,11 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return int(args.func(args) or 0)
+        with warnings.catch_warnings():
+            # a warning reaches the user as one line, like an error (not Python's
+            # two-line "file:line: Category: message" format)
+            warnings.showwarning = _one_line_warning(args.command)
+            return int(args.func(args) or 0)
     except (CliError, ValueError) as exc:
         sys.stderr.write(f"ayd-ss {args.command}: error: {cli_message(str(exc))}\n")
         return 2
@@ -66,6 +71,16 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write(f"ayd-ss {args.command}: interrupted\n")
         return 130
+
+
+def _one_line_warning(command: str):
+    """A ``warnings.showwarning`` that writes ``ayd-ss COMMAND: warning: message``."""
+
+    def show(message, category, filename, lineno, file=None, line=None) -> None:
+        text = " ".join(str(message).split())
+        sys.stderr.write(f"ayd-ss {command}: warning: {text}\n")
+
+    return show
 
 
 def _path_error(args, exc: OSError) -> str:

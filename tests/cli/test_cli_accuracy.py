@@ -36,3 +36,19 @@ def test_ordinary_vehicle_unchanged(capsys, recwarn):
     out, err = capsys.readouterr()
     assert err == "" and not recwarn.list
     assert json.loads(out)["center"] == evaluate(Vehicle(), 300.0).center
+
+
+def test_a_warning_reaches_the_user_as_one_line(tmp_path):
+    # in the warning band (estimate between a tenth of the limit and the limit) the result
+    # is printed and the warning is one stderr line, not Python's two-line format
+    import subprocess
+    import sys
+
+    path = tmp_path / "stiff.toml"
+    path.write_text("[parameters]\nkm = 1e15\nmm = 100\n")
+    run = subprocess.run([sys.executable, "-m", "ayd_ss", "nmv", "--vehicle", str(path),
+                          "--speed", "300"], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    lines = run.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("ayd-ss nmv: warning: "), run.stderr
+    assert "error estimate" in lines[0] and "UserWarning" not in run.stderr
