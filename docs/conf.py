@@ -53,6 +53,10 @@ nb_render_markdown_format = "myst"
 # Every notebook is executed on every build: a failing cell or anything written to stderr
 # (a warning) fails the build under -W.
 nb_execution_mode = os.environ.get("AYD_DOCS_NB_EXECUTION", "force")
+# The kernels inherit this environment: with MPLBACKEND=Agg (as CI sets it for the tests)
+# ipykernel keeps Agg instead of its inline backend and the pages get no figures. The
+# build's own figures choose Agg themselves (docs/_ext/ayd_docs.py).
+os.environ.pop("MPLBACKEND", None)
 nb_execution_timeout = 180
 nb_execution_raise_on_error = True
 nb_output_stderr = "warn"

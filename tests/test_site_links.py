@@ -159,3 +159,19 @@ def test_no_raw_table_markup(site):  # noqa: F811
 def test_tables_render(site, page):  # noqa: F811
     html = (site / page).read_text(encoding="utf-8")
     assert html.count("<table") >= 1, f"{page} has no table"
+
+
+def test_notebook_pages_show_their_figures(site):  # noqa: F811
+    # an executed notebook's figures are images on its page, and each gallery thumbnail
+    # is that notebook's own first figure (not a stand-in shared by all)
+    import hashlib
+
+    pages = sorted((site / "notebooks").glob("[0-9][0-9]_*.html"))
+    assert pages
+    for page in pages:
+        html = page.read_text(encoding="utf-8")
+        assert re.search(r'<img[^>]+src="[^"]+\.png"', html), f"{page.name} has no figure"
+    thumbs = sorted((site / "_images").glob("gallery-*.png"))
+    assert len(thumbs) == len(pages)
+    digests = {hashlib.sha256(t.read_bytes()).hexdigest() for t in thumbs}
+    assert len(digests) == len(thumbs), "gallery thumbnails are copies of one picture"
