@@ -7,8 +7,10 @@ nonlinear (a spring in series with a piecewise-linear dashpot): :class:`BlowOffD
 :class:`TableDamper` (:mod:`ayd_ss.dampers.blow_off`).
 Passivity: :func:`is_passive`, :func:`check_passivity`. Laws far faster than the
 vehicle: :func:`residualise` (:mod:`ayd_ss.dampers.reduction`, applied by the assembly).
-Rig data and fits: :func:`read_damper_csv`, :func:`fit_damper`. Names and files:
-:func:`damper_from_params`, :func:`load_damper_file`, :func:`save_damper_file`.
+Rig data and fits: :class:`DamperData`, :func:`fit_damper`. Names:
+:func:`damper_from_params`. The files (:func:`read_damper_csv`, :func:`load_damper_file`,
+:func:`save_damper_file`, ...) live in :mod:`ayd_ss.io.damper_files`, above the dampers;
+they are found here too, on first use.
 """
 
 from ._base import LAW_INPUTS as LAW_INPUTS
@@ -22,12 +24,8 @@ from .blow_off import NonlinearDamper as NonlinearDamper
 from .blow_off import TableDamper as TableDamper
 from .blow_off import is_nonlinear as is_nonlinear
 from .bushing import MaxwellBushing as MaxwellBushing
-from .fitting import DamperData as DamperData
 from .fitting import FitResult as FitResult
 from .fitting import fit_damper as fit_damper
-from .fitting import read_damper_csv as read_damper_csv
-from .fitting import synthetic_damper_data as synthetic_damper_data
-from .fitting import write_damper_csv as write_damper_csv
 from .generalized_maxwell import GeneralizedMaxwell as GeneralizedMaxwell
 from .inerter import InerterSpringDamper as InerterSpringDamper
 from .kelvin_voigt import KelvinVoigt as KelvinVoigt
@@ -42,6 +40,19 @@ from .reduction import StiffLawError as StiffLawError
 from .reduction import residualise as residualise
 from .registry import DAMPER_MODELS as DAMPER_MODELS
 from .registry import damper_from_params as damper_from_params
-from .registry import load_damper_file as load_damper_file
-from .registry import save_damper_file as save_damper_file
+from .rig_data import DamperData as DamperData
+from .rig_data import synthetic_damper_data as synthetic_damper_data
 from .zener import Zener as Zener
+
+_FILE_FUNCTIONS = ("read_damper_csv", "write_damper_csv", "load_damper_file",
+                   "save_damper_file")
+
+
+def __getattr__(name: str):
+    # looked up on first use: io.damper_files imports the dampers, so importing it here
+    # would be a cycle
+    if name in _FILE_FUNCTIONS:
+        from ..io import damper_files
+
+        return getattr(damper_files, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
