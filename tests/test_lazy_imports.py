@@ -68,3 +68,25 @@ def test_z95_is_the_gaussian_quantile():
     from ayd_ss.comfort.formulas import Z95
 
     assert Z95 == float(ndtri(0.95))
+
+
+@pytest.mark.slow
+def test_every_module_imports_first_in_a_fresh_interpreter():
+    # with a lazy top level, any module may be the first one imported: none may depend on
+    # another having been imported before it (an import cycle shows only in that order)
+    import pkgutil
+    from concurrent.futures import ThreadPoolExecutor
+
+    import ayd_ss
+
+    mods = sorted(m.name for m in pkgutil.walk_packages(ayd_ss.__path__, "ayd_ss.")
+                  if not m.name.endswith("__main__"))
+
+    def run(name):
+        r = subprocess.run([sys.executable, "-c", f"import {name}"], capture_output=True,
+                           text=True, timeout=300)
+        return name, r.returncode, (r.stderr.strip().splitlines() or [""])[-1]
+
+    with ThreadPoolExecutor(2) as pool:
+        bad = [x for x in pool.map(run, mods) if x[1]]
+    assert len(mods) > 100 and not bad, bad
