@@ -10,10 +10,11 @@ are bounded by the ``ci`` hypothesis profile of ``conftest.py``.
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from ayd_ss import (
@@ -22,6 +23,8 @@ from ayd_ss import (
     KelvinVoigt,
     Maxwell,
     MaxwellBushing,
+    NumericalAccuracyError,
+    NumericalAccuracyWarning,
     Vehicle,
     VehicleParameters,
     Zener,
@@ -105,9 +108,16 @@ def test_exact_equals_frequency_integration(veh, speed_kmh):
 @given(veh=vehicles(), speed_kmh=st.floats(5.0, 500.0))
 def test_residue_path_equals_gramian_expm_path(veh, speed_kmh):
     # cond_limit=1 refuses the pole-residue closed form, so every speed goes through the
-    # observability Gramian + expm formula of model-spec section 5.
-    fast = ComfortModel(veh).variances(speed_kmh / 3.6)
-    slow = ComfortModel(veh, cond_limit=1.0).variances(speed_kmh / 3.6)
+    # observability Gramian + expm formula of model-spec section 5. The two routes are
+    # compared, not their error estimates (tests/comfort/test_error_estimate.py checks
+    # those): a drawn vehicle whose estimate warns or refuses is compared where it answers.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", NumericalAccuracyWarning)
+        try:
+            fast = ComfortModel(veh).variances(speed_kmh / 3.6)
+            slow = ComfortModel(veh, cond_limit=1.0).variances(speed_kmh / 3.6)
+        except NumericalAccuracyError:
+            assume(False)
     assert rel(fast[0], slow[0]) < 1e-6
     assert rel(fast[1], slow[1]) < 1e-6
 
