@@ -70,6 +70,31 @@ def temporal_psd(spectrum, omega, speed: float) -> np.ndarray:
     return np.asarray(spectrum.spatial_psd(np.asarray(omega) / speed), dtype=float) / speed
 
 
+def panel_variances(prepared: PreparedPlant, edges, speed: float, spectrum, taus):
+    """Weighted then unweighted variances of each panel of ``edges`` (8-point
+    Gauss-Legendre).
+
+    Returns
+    -------
+    ndarray (len(edges) - 1, 2 npoints)
+    """
+    return _panels(prepared, edges[:-1], edges[1:], speed, spectrum, taus)
+
+
+def _panels(prepared: PreparedPlant, lo, hi, speed: float, spectrum, taus):
+    """Variances of the panels ``[lo_i, hi_i]``, (len(lo), 2 npoints)."""
+    x, wgt = np.polynomial.legendre.leggauss(8)
+    a, b = lo[:, None], hi[:, None]
+    omega = ((b - a) / 2 * x[None, :] + (b + a) / 2).ravel()
+    weights = ((b - a) / 2 * wgt[None, :]).ravel()
+    Hsum, Hw = track_response(prepared, omega, taus)
+    G = temporal_psd(spectrum, omega, speed)
+    integrand_u = weights[:, None] * G[:, None] * np.abs(Hsum) ** 2 / np.pi
+    integrand_w = integrand_u * (np.abs(Hw) ** 2)[:, None]
+    both = np.concatenate([integrand_w, integrand_u], axis=1)
+    return both.reshape(len(lo), 8, -1).sum(1)
+
+
 def integrate_variances(prepared: PreparedPlant, edges, speed: float, spectrum, taus):
     """Weighted then unweighted variances by 8-point Gauss-Legendre panels on ``edges``.
 
@@ -77,17 +102,7 @@ def integrate_variances(prepared: PreparedPlant, edges, speed: float, spectrum, 
     -------
     ndarray (2 npoints,)
     """
-    x, wgt = np.polynomial.legendre.leggauss(8)
-    a, b = edges[:-1, None], edges[1:, None]
-    omega = ((b - a) / 2 * x[None, :] + (b + a) / 2).ravel()
-    weights = ((b - a) / 2 * wgt[None, :]).ravel()
-    Hsum, Hw = track_response(prepared, omega, taus)
-    G = temporal_psd(spectrum, omega, speed)
-    integrand_u = G[:, None] * np.abs(Hsum) ** 2
-    integrand_w = integrand_u * (np.abs(Hw) ** 2)[:, None]
-    vw = (weights[:, None] * integrand_w).sum(0) / np.pi
-    vu = (weights[:, None] * integrand_u).sum(0) / np.pi
-    return np.concatenate([vw, vu])
+    return panel_variances(prepared, edges, speed, spectrum, taus).sum(0)
 
 
 def frequency_variances(prepared: PreparedPlant, speed: float, spectrum, taus, *,
@@ -112,35 +127,51 @@ def frequency_variances(prepared: PreparedPlant, speed: float, spectrum, taus, *
     width = max(np.min(np.abs(poles.real)), 1e-3)
     h = min(width, 1.0 / max(float(np.max(taus)), 1e-9), 2.0)
     w_uniform = 2 * np.pi * 60.0
-    tail = w_uniform * 1.02 ** np.arange(1, 260)[1:]
-    graded = None
+    tail = _tail_edges(poles, w_uniform)
     if (int(math.ceil(w_uniform / h)) + len(tail)) * 8 > max_points:
         # a pole so slow that one panel width everywhere is too fine: panels of the
         # other scales, refined geometrically around each slow pole only
         graded = _graded_edges(poles, min(1.0 / max(float(np.max(taus)), 1e-9), 2.0),
                                w_uniform)
-    prev, rel = None, math.inf
-    for level in range(6):
-        if graded is None:
-            hh = h / 2**level
-            npan = int(math.ceil(w_uniform / hh))
-            edges = np.concatenate([np.linspace(0.0, w_uniform, npan + 1), tail])
-        else:
-            edges = np.concatenate([_split(graded, 2**level), tail])
-        if (len(edges) - 1) * 8 > max_points:
+    else:
+        graded = np.linspace(0.0, w_uniform, int(math.ceil(w_uniform / h)) + 1)
+    base = np.concatenate([graded, tail[1:]])
+    # Adaptive bisection over the whole band: a panel is kept once its two halves agree
+    # with it, the others are halved again; the sum of the changes bounds the error.
+    lo, hi = base[:-1], base[1:]
+    coarse = _panels(prepared, lo, hi, speed, spectrum, taus)
+    done, kept_err = np.zeros(coarse.shape[1]), 0.0
+    rel, npanels = math.inf, len(lo)
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        fine = _panels(prepared, np.concatenate([lo, mid]), np.concatenate([mid, hi]),
+                       speed, spectrum, taus)
+        left, right = fine[:len(lo)], fine[len(lo):]
+        pair = left + right
+        scale = np.maximum(np.abs(done + pair.sum(0)), 1e-300)
+        err = np.max(np.abs(pair - coarse) / scale, axis=1)
+        rel = kept_err + float(err.sum())
+        if rel < rtol:
+            total = done + pair.sum(0)
+            return total[:len(total) // 2], total[len(total) // 2:]
+        # keep the panels of smallest change within half the remaining budget
+        order = np.argsort(err)
+        within = np.cumsum(err[order]) <= (rtol - kept_err) / 2
+        split = np.ones(len(lo), dtype=bool)
+        split[order[within]] = False
+        kept_err += float(err[~split].sum())
+        done = done + pair[~split].sum(0)
+        npanels += int(split.sum())
+        if npanels * 8 > max_points:
             raise ConvergenceError(
                 f"frequency method did not converge within {max_points} points "
-                f"(last relative change {rel:.2e} > {rtol:g}): the response is too lightly "
+                f"(relative change {rel:.2e} > {rtol:g}): the response is too lightly "
                 "damped for integration on a grid; use method='exact'")
-        val = integrate_variances(prepared, edges, speed, spectrum, taus)
-        if prev is not None:
-            rel = float(np.max(np.abs(val - prev) / np.maximum(np.abs(val), 1e-300)))
-            if rel < rtol:
-                return val[:len(val) // 2], val[len(val) // 2:]
-        prev = val
+        lo = np.concatenate([lo[split], mid[split]])
+        hi = np.concatenate([mid[split], hi[split]])
+        coarse = np.concatenate([left[split], right[split]])
     raise ConvergenceError(
-        f"frequency method did not converge (relative change {rel:.2e} > {rtol:g} after "
-        f"{level + 1} refinements)")
+        f"frequency method did not converge (relative change {rel:.2e} > {rtol:g})")
 
 
 def _graded_edges(poles: np.ndarray, h_max: float, w_end: float) -> np.ndarray:
@@ -161,6 +192,24 @@ def _graded_edges(poles: np.ndarray, h_max: float, w_end: float) -> np.ndarray:
         parts.append(ring[(ring > 0.0) & (ring < w_end)])
     edges = np.unique(np.concatenate(parts))
     return edges
+
+
+def _tail_edges(poles: np.ndarray, w_start: float) -> np.ndarray:
+    """Panel edges from ``w_start`` to ``1e3`` times the largest ``|p|`` (at least
+    ``2 pi 1e4`` rad/s), 2 % apart, with geometric rings down to ``|Re p| / 4`` around the
+    peak of every lightly damped pole above ``w_start`` (a few panels per half-power
+    bandwidth ``2 |Re p|``)."""
+    top = max(2 * np.pi * 1e4, 1e3 * float(np.abs(poles).max()))
+    n = int(math.ceil(math.log(top / w_start) / math.log(1.02)))
+    parts = [np.geomspace(w_start, top, n + 1)]
+    for p in poles:
+        sg, w0 = abs(float(p.real)), abs(float(p.imag))
+        if w0 <= w_start or sg >= 0.02 * w0:
+            continue
+        steps = sg * 2.0 ** np.arange(-2, int(math.ceil(math.log2(0.02 * w0 / sg))) + 1)
+        ring = np.concatenate([w0 - steps[::-1], [w0], w0 + steps])
+        parts.append(ring[(ring > w_start) & (ring < top)])
+    return np.unique(np.concatenate(parts))
 
 
 def _split(edges: np.ndarray, n: int) -> np.ndarray:
