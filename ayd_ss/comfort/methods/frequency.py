@@ -127,7 +127,7 @@ def frequency_variances(prepared: PreparedPlant, speed: float, spectrum, taus, *
     width = max(np.min(np.abs(poles.real)), 1e-3)
     h = min(width, 1.0 / max(float(np.max(taus)), 1e-9), 2.0)
     w_uniform = 2 * np.pi * 60.0
-    tail = _tail_edges(poles, w_uniform)
+    tail = _tail_edges(poles, w_uniform, lam)
     if (int(math.ceil(w_uniform / h)) + len(tail)) * 8 > max_points:
         # a pole so slow that one panel width everywhere is too fine: panels of the
         # other scales, refined geometrically around each slow pole only
@@ -194,12 +194,13 @@ def _graded_edges(poles: np.ndarray, h_max: float, w_end: float) -> np.ndarray:
     return edges
 
 
-def _tail_edges(poles: np.ndarray, w_start: float) -> np.ndarray:
-    """Panel edges from ``w_start`` to ``1e3`` times the largest ``|p|`` (at least
-    ``2 pi 1e4`` rad/s), 2 % apart, with geometric rings down to ``|Re p| / 4`` around the
+def _tail_edges(poles: np.ndarray, w_start: float, vehicle: np.ndarray) -> np.ndarray:
+    """Panel edges from ``w_start`` to ``1e3`` times the largest ``|p|`` of the
+    ``vehicle`` poles (at least ``2 pi 1e4`` rad/s; the comfort weighting is a low-pass,
+    it only shortens the band), 2 % apart, with geometric rings down to ``|Re p| / 4`` around the
     peak of every lightly damped pole above ``w_start`` (a few panels per half-power
     bandwidth ``2 |Re p|``)."""
-    top = max(2 * np.pi * 1e4, 1e3 * float(np.abs(poles).max()))
+    top = max(2 * np.pi * 1e4, 1e3 * float(np.abs(vehicle).max()))
     n = int(math.ceil(math.log(top / w_start) / math.log(1.02)))
     parts = [np.geomspace(w_start, top, n + 1)]
     for p in poles:
