@@ -14,6 +14,8 @@ from ayd_ss._validation import ConvergenceError
 from ayd_ss.model.parameters import VehicleParameters
 from ayd_ss.options import set_options
 
+from .test_error_estimate import check
+
 # (parameters, km/h, tolerance): the exact method's own error estimate is below 1e-10 on
 # these vehicles, so a larger difference is the frequency method's
 CASES = {
@@ -45,14 +47,6 @@ def test_frequency_agrees_with_resolved_grid_where_exact_is_refused():
     # a bending mode near 3e6 rad/s, no anti-yaw dampers: the exact method's estimate
     # (4e-3) exceeds its tolerance; the reference is the quadrature on a grid resolving
     # every pole up to 1e3 max|lambda| (benchmarks/error_estimate_check.py), 6e-9 accurate
-    import importlib.util
-    import pathlib
-
-    spec = importlib.util.spec_from_file_location(
-        "error_estimate_check",
-        pathlib.Path(__file__).parents[2] / "benchmarks" / "error_estimate_check.py")
-    check = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(check)
     v = 300 / 3.6
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
