@@ -29,10 +29,10 @@ def _cli(out, *extra):
                             text=True)
 
 
-def _interrupt(out, sig, minimum=2, timeout=300.0):
+def _interrupt(out, sig, minimum=2, timeout=300.0, extra=()):
     """Start the CLI sweep and send ``sig`` once ``minimum`` chunks are on disk (the
     timeout is generous: on a loaded machine the start-up alone can take 30 s)."""
-    proc = _cli(out)
+    proc = _cli(out, *extra)
     parts = parts_dir(out)
     t0 = time.monotonic()
     while len(list(parts.glob("chunk-*.npz"))) < minimum and proc.poll() is None:
@@ -92,7 +92,9 @@ def test_killed_sweep_resumes_without_recomputing(tmp_path):
 
 def test_ctrl_c_exits_130_and_says_how_to_resume(tmp_path):
     out = tmp_path / "i.nc"
-    code, err = _interrupt(out, signal.SIGINT, minimum=1)
+    # a finer speed grid (the last --speed wins): each task takes about four times longer,
+    # so the signal lands while tasks remain even when this process is slow to poll
+    code, err = _interrupt(out, signal.SIGINT, minimum=1, extra=("--speed", "20:350:0.5"))
     assert code == 130
     lines = err.strip().splitlines()
     assert len(lines) == 1 and "re-run the same command to resume" in lines[0], err
