@@ -168,3 +168,18 @@ def point_nmv(vehicle, speed_kmh: float = 300.0,
 
     res = ComfortModel(vehicle).nmv(speed_kmh)
     return np.array([getattr(res, p) for p in points])
+
+
+def children_of(pid: int) -> set[int]:
+    """Pids whose parent is ``pid`` (Linux /proc)."""
+    out = set()
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                with open(f"/proc/{d}/stat") as fh:
+                    fields = fh.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid and fields[0] != "Z":
+                out.add(int(d))
+    return out

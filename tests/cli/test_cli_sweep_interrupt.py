@@ -19,18 +19,7 @@ ARGV = ["--speed", "100", "200", "300", "--k", "5e6", "1e7", "2e7", "3e7", "5e7"
 RUNS = 20
 
 
-def _children(pid: int) -> set[int]:
-    out = set()
-    for d in os.listdir("/proc"):
-        if d.isdigit():
-            try:
-                with open(f"/proc/{d}/stat") as fh:
-                    fields = fh.read().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[1]) == pid and fields[0] != "Z":
-                out.add(int(d))
-    return out
+from tests.conftest import children_of as _children  # noqa: E402
 
 
 def _one_run(out, delay: float):

@@ -116,19 +116,7 @@ def test_finished_sweep_clears_temporaries_of_a_killed_run(tmp_path):
 
 
 # -- issue 13 item 7: worker lifetime ---------------------------------------------------------
-def _children(pid: int) -> set[int]:
-    """Pids whose parent is ``pid`` (Linux /proc)."""
-    out = set()
-    for d in os.listdir("/proc"):
-        if d.isdigit():
-            try:
-                with open(f"/proc/{d}/stat") as fh:
-                    fields = fh.read().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[1]) == pid and fields[0] != "Z":
-                out.add(int(d))
-    return out
+from tests.conftest import children_of as _children  # noqa: E402
 
 
 def _alive(pid: int) -> bool:
