@@ -27,6 +27,7 @@ from __future__ import annotations
 import contextvars
 import dataclasses
 import math
+import warnings
 from dataclasses import dataclass
 
 __all__ = ["Policy", "DEFAULT_POLICY", "get_options", "set_options", "reset_options"]
@@ -51,10 +52,6 @@ class Policy:
         configurations with a separation in [2e-4, 1e-3] (the pole ``V Omega_r`` meets a
         slow real Maxwell pole), the closed form's largest relative error against the
         Gramian route was 5.4e-11.
-    stiff_rate : float
-        Largest ``|eigenvalue|`` (rad/s) above which exact variances are reported as
-        inaccurate (:class:`~ayd_ss.NumericalAccuracyWarning`): both exact routes lose
-        about ``1e-14 x`` that rate in relative accuracy.
     accuracy_limit : float
         Largest error estimate (relative, of a variance) of an exact-method result that is
         returned; above it the result is refused (:class:`~ayd_ss.NumericalAccuracyError`).
@@ -70,14 +67,12 @@ class Policy:
     cond_limit: float = 1e8
     pole_sep: float = 1e-3
     track_pole_sep: float = 2e-4
-    stiff_rate: float = 2e9
     accuracy_limit: float = 1e-3
     chunk: int = 1024
     grid_points: int = 8192
 
     def __post_init__(self) -> None:
-        for name in ("cond_limit", "pole_sep", "track_pole_sep", "stiff_rate",
-                     "accuracy_limit"):
+        for name in ("cond_limit", "pole_sep", "track_pole_sep", "accuracy_limit"):
             value = getattr(self, name)
             finite = name != "accuracy_limit"  # inf: no refusal
             if isinstance(value, bool) or not isinstance(value, (int, float)) \
@@ -136,6 +131,11 @@ class set_options:  # noqa: N801 - a function-like context manager, as xarray.se
     """
 
     def __init__(self, **changes) -> None:
+        if "stiff_rate" in changes:  # the former stiffness flag: the error estimate decides
+            changes.pop("stiff_rate")
+            warnings.warn("set_options(stiff_rate=...) is deprecated and has no effect: the "
+                          "exact method's own error estimate (accuracy_limit) decides",
+                          DeprecationWarning, stacklevel=2)
         for name in changes:
             if name not in _FIELDS:
                 raise ValueError(f"option {name!r} is not allowed: expected one of "

@@ -30,23 +30,24 @@ description or a python-control object per configuration:
 2. **Stacked eigendecompositions** (``np.linalg.eig`` on an ``(N, n, n)`` stack), per
    independent block of ``A`` (the mirror symmetry of the paper's layout splits it in
    two, :func:`reduced_batch`).
-3. **The closed-form residue variance** of :mod:`ayd_ss.comfort.h2` (the same formula as
-   :func:`~ayd_ss.comfort.h2.shaped_delayed_variances`), vectorised over configurations
-   (and, for :func:`grid_variances`, over speeds: only the track filter's poles and the
-   delays depend on the speed; the exponentials of delays are shared between the
-   weighted and unweighted outputs and between wheelset pairs at equal distance).
+3. **The closed-form residue variance**: the one kernel of every closed-form caller,
+   :func:`ayd_ss.comfort.kernel.delayed_variances`, here on a stack of configurations
+   with one speed each (for :func:`grid_variances`, every configuration at every speed:
+   only the track filter's poles and the delays depend on the speed).
 
-The template lives in :mod:`ayd_ss.comfort.template`, the stacked closed form and its
-acceptance rules in :mod:`ayd_ss.comfort.closed_form`, the grid in
-:mod:`ayd_ss.comfort.grid` and the robust route in :mod:`ayd_ss.comfort.robust`; this
-module keeps :func:`nmv_many` and re-exports the others' public names.
+The template lives in :mod:`ayd_ss.comfort.template`, the kernel in
+:mod:`ayd_ss.comfort.kernel`, its acceptance rules in :mod:`ayd_ss.comfort.closed_form`,
+the grid in :mod:`ayd_ss.comfort.grid`; this module keeps :func:`nmv_many` and re-exports
+the others' public names.
 
 Configurations where the closed form is refused (an ill-conditioned eigenvector matrix,
 a vehicle pole on a weighting pole, a track-filter pole on a path pole, an unstable
 vehicle, a spectrum without the ORE second-order form such as FRA or a tabulated fit, or
 a non-physical value) are recomputed one by one by the robust path
-(:class:`~ayd_ss.comfort.model.ComfortModel`, closed form or Gramian + ``expm``), and
-counted (:attr:`BatchResult.fallback`, :attr:`GridVariances.fallback`).
+(:class:`~ayd_ss.comfort.model.ComfortModel`, closed form or Gramian + ``expm``, with its
+error estimate: a result it cannot vouch for raises
+:class:`~ayd_ss.NumericalAccuracyError`), and counted (:attr:`BatchResult.fallback`,
+:attr:`GridVariances.fallback`).
 """
 
 from __future__ import annotations
@@ -60,15 +61,21 @@ import numpy as np
 
 from .._threads import one_blas_thread
 from .._units import MAX_SPEED_MS
-from .._validation import NumericalAccuracyWarning, UnstableSystemError, positive_int
+from .._validation import NumericalAccuracyError, NumericalAccuracyWarning, positive_int
 from ..dampers import Maxwell
 from ..options import DEFAULT_POLICY, get_options
 from ..weighting.filters import WEIGHTINGS
-from .closed_form import closed_form_applies, run_blocks, stack_variances, track_coefficients
+from .closed_form import (
+    accuracy_verdict,
+    closed_form_applies,
+    run_blocks,
+    track_coefficients,
+    warn_accuracy,
+)
 from .grid import GridVariances, grid_variances
+from .kernel import delayed_variances, modal_stack, speed_parts, stack_eig
 from .model import ComfortModel, _wab_modal, as_spectrum, nmv_from_rms
 from .prepared import BATCH_INSTEAD, refuse_nonlinear
-from .robust import WeightedChain
 from .template import (
     DescribedLayout,
     MaxwellBatch,
@@ -183,14 +190,20 @@ def batch_variances(speed_ms, k, c, alpha, *, vehicle=None, track="low",
     workers : int
         Threads over blocks of ``get_options().chunk`` configurations (numpy releases the
         GIL in its kernels).
+    params : VehicleParameters, optional
+        The earlier name of ``vehicle`` (for a VehicleParameters).
 
     Returns
     -------
     var : ndarray (N, npoints)
         Weighted variances, m^2/s^4.
     fallback : ndarray of bool (N,)
-    params : VehicleParameters, optional
-        The earlier name of ``vehicle`` (for a VehicleParameters).
+
+    Raises
+    ------
+    NumericalAccuracyError
+        Naming the first configuration whose result even the robust route cannot vouch
+        for (its error estimate above ``get_options().accuracy_limit``).
     """
     policy = get_options()
     refuse_nonlinear(vehicle, "batch_variances", BATCH_INSTEAD)
@@ -201,55 +214,57 @@ def batch_variances(speed_ms, k, c, alpha, *, vehicle=None, track="low",
     npt = len(t.points)
     var = np.empty((N, npt))
     ok = np.zeros(N, bool)
-    stiff = np.zeros(N, bool)
+    est = np.zeros(N)
     if wab is not None and t.closed_form and closed_form_applies(spec):
-        coef = track_coefficients(spec, speed_ms)
+        coef = [np.asarray(x, dtype=float) for x in track_coefficients(spec, speed_ms)]
         chunk = policy.chunk
 
         def run(lo):
-            hi = min(lo + chunk, N)
-            sl = slice(lo, hi)
+            sl = slice(lo, min(lo + chunk, N))
             A, Ca = t.matrices(k[sl], c[sl], alpha[sl])
-            taus = t.distances[None, :] / speed_ms[sl, None]
-            var[sl], ok[sl], stiff[sl] = stack_variances(
-                t, A, Ca, coef[0][sl], coef[1][sl], coef[2][sl], taus, wab, policy)
+            # inf/nan where poles meet or a vehicle is unstable: refused by the kernel's
+            # mask, recomputed by the robust path (np.errstate is thread-safe)
+            with np.errstate(all="ignore"):
+                lam, Vs, Vis, cond = stack_eig(A, t.blocks)
+                stack = modal_stack(lam, Vs, Vis, cond, t.B, Ca, t.Da, (wab,), t.distances,
+                                    policy, blocks=t.blocks, unweighted=False)
+                parts = speed_parts(speed_ms[sl, None], *(x[sl, None] for x in coef),
+                                    t.distances, (wab,), policy)
+                w, _, accepted = delayed_variances(stack, parts)
+            var[sl], ok[sl], est[sl] = w[0, :, 0], accepted[:, 0], stack.error
 
         run_blocks(run, range(0, N, chunk), workers)
     # a law the assembly residualises (k/c at or above FAST_RATE) has fewer states there:
     # the batch template does not apply, the robust path (its own assembly) does
     from ..dampers.reduction import FAST_RATE
 
-    residualised = k / c >= FAST_RATE
-    ok &= ~residualised
-    stiff &= ~residualised
-    if stiff.any():
-        warnings.warn(f"{int(stiff.sum())} configuration(s) have an eigenvalue above "
-                      f"{policy.stiff_rate:.0e} rad/s: their variances are accurate to about 1e-14 "
-                      "x that rate only", NumericalAccuracyWarning, stacklevel=3)
-    for i in np.flatnonzero(~ok):  # the robust path, one configuration at a time
-        var[i] = _robust(t, float(k[i]), float(c[i]), float(alpha[i]), float(speed_ms[i]),
-                         spec, weighting)
+    ok &= k / c < FAST_RATE
+    warned = ok & (accuracy_verdict(est, policy) == 1)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", NumericalAccuracyWarning)
+        for i in np.flatnonzero(~ok):  # the robust path, one configuration at a time
+            var[i] = _robust(t, float(k[i]), float(c[i]), float(alpha[i]),
+                             float(speed_ms[i]), spec, weighting)
+    warned_robust = sum(issubclass(w.category, NumericalAccuracyWarning) for w in caught)
+    for w in caught:
+        if not issubclass(w.category, NumericalAccuracyWarning):
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    warn_accuracy(int(warned.sum()) + warned_robust, N, policy)
     return var, ~ok
 
 
 def _robust(t, k, c, alpha, speed, spec, weighting):
-    """Weighted variances of one configuration by the robust route: its own assembly
-    (the layout's ``matrices``) and the Gramian + ``expm`` formula (model-spec section 5)
-    on the weighted chain only; a spectrum without displacement shaping matrices goes
-    through :class:`ComfortModel` (its rate form)."""
+    """Weighted variances of one configuration by the per-configuration route: its own
+    assembly (the layout's model) and :class:`ComfortModel` (the closed form on a stack of
+    one, else Gramian + ``expm``, with the exact method's error estimate)."""
     law = Maxwell(k, c)
-    if not hasattr(spec, "shaping_matrices") or hasattr(spec, "rate_shaping_matrices"):
+    try:
         return ComfortModel(t.layout.model(law, alpha), weighting=weighting).variances(
             speed, spec)[0]
-    m = t.layout.matrices(law, alpha)
-    (Aw, Bw, Cw, _), _ = _wab_modal(weighting)
-    ch = WeightedChain(m.A, m.B, m.C, m.D, spec.shaping_matrices(speed)[:3], (Aw, Bw, Cw),
-                       t.distances / speed)
-    out = np.array([ch.weighted(p) for p in range(len(t.points))])
-    if not np.all(np.isfinite(out) & (out > 0)):
-        raise UnstableSystemError(f"the robust path gave non-physical variances "
-                                  f"{out.tolist()} at k={k:g}, c={c:g}, alpha={alpha:g} rad")
-    return out
+    except NumericalAccuracyError as exc:
+        raise NumericalAccuracyError(
+            f"configuration k={k:g}, c={c:g}, alpha={math.degrees(alpha):g} deg at "
+            f"{speed * 3.6:g} km/h: {exc}") from None
 
 
 @one_blas_thread  # many small matrices: BLAS threads would only contend

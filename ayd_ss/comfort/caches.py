@@ -10,11 +10,8 @@ cache                                                  what it saves
 ``comfort.model._preset_spectrum`` (8)                 the ``"low"``/``"high"`` spectra
 ``comfort.prepared.weighting_modal`` (8)              ``Wab`` matrices and modal form per
                                                        weighting (an eigendecomposition)
-``comfort.h2._terms`` (16)                             the index pairs of the closed form
-``comfort.h2._filter_terms`` (64 MB)                   the closed form's track-filter and
-                                                       delay factors per batch of speeds
-``comfort.methods.exact._track_filter`` (8 MB)         the track-filter poles per batch of
-                                                       speeds (the closed form's pole check)
+``comfort.methods.exact._speed_parts`` (64 MB)        the kernel's track-filter and delay
+                                                       factors per batch of speeds
 ``comfort.plant._distances`` (64)                      wheelset distances per layout
 ``excitation.delays._unit_poles``                      Padé poles per order (``np.roots``)
 ``model.vehicle._table2`` (1)                          validating Table 2
@@ -27,7 +24,8 @@ cache                                                  what it saves
 ``dampers.passivity._cached_is_passive``               the exact passivity test per law
 ``dampers.passivity._field_names``                     dataclass field names per law class
 ``comfort.template.maxwell_batch``, ``reduced_batch``  the batch templates of ``nmv_many``
-``comfort.closed_form._pair_terms``, ``_half_cached``  index pairs and the weighting's halves
+``comfort.kernel._pair_terms``,                        index pairs and their grouping by
+``comfort.kernel._correlation_terms`` (16)             distance
 ``comfort.batched._no_damper_model``                   the no-damper model per weighting
 ``Vehicle.description``, ``Vehicle.matrices``          per vehicle (``cached_property``;
                                                        they go with the vehicle)
@@ -61,6 +59,9 @@ def _nbytes(x) -> int:
         return len(x)
     if isinstance(x, (tuple, list)):
         return sum(_nbytes(y) for y in x)
+    nb = getattr(x, "nbytes", None)  # an object that counts its own arrays
+    if isinstance(nb, int):
+        return nb
     key = getattr(x, "key", None)  # an object hashed by its bytes (e.g. a batch key)
     return 64 if key is None or key is x else 64 + _nbytes(key)
 
@@ -125,9 +126,7 @@ def byte_bounded(max_bytes: int):
 CACHES = (
     ("ayd_ss.comfort.model", "_preset_spectrum"),
     ("ayd_ss.comfort.prepared", "weighting_modal"),
-    ("ayd_ss.comfort.h2", "_terms"),
-    ("ayd_ss.comfort.h2", "_filter_terms"),
-    ("ayd_ss.comfort.methods.exact", "_track_filter"),
+    ("ayd_ss.comfort.methods.exact", "_speed_parts"),
     ("ayd_ss.comfort.plant", "_distances"),
     ("ayd_ss.excitation.delays", "_unit_poles"),
     ("ayd_ss.model.vehicle", "_table2"),
@@ -140,8 +139,8 @@ CACHES = (
     ("ayd_ss.dampers.passivity", "_field_names"),
     ("ayd_ss.comfort.template", "maxwell_batch"),
     ("ayd_ss.comfort.template", "reduced_batch"),
-    ("ayd_ss.comfort.closed_form", "_pair_terms"),
-    ("ayd_ss.comfort.closed_form", "_half_cached"),
+    ("ayd_ss.comfort.kernel", "_pair_terms"),
+    ("ayd_ss.comfort.kernel", "_correlation_terms"),
     ("ayd_ss.comfort.batched", "_no_damper_model"),
     ("ayd_ss._threads", "_controller"),  # the BLAS thread controller (one per process)
 )

@@ -1,9 +1,9 @@
 """The design grid: many Maxwell damper configurations of one vehicle at many speeds.
 
 :func:`grid_variances` shares one eigendecomposition per configuration among all its
-speeds and several weightings (:func:`ayd_ss.comfort.closed_form.grid_block`, the stack
-``(b, s)``); the points the closed form refuses are recomputed by the robust route of
-that one configuration and flagged.
+speeds and several weightings (the one kernel, :func:`ayd_ss.comfort.kernel.
+delayed_variances`, on the stack ``(b, s)``); the points the closed form refuses are
+recomputed by the robust route of that one configuration and flagged.
 """
 
 from __future__ import annotations
@@ -20,13 +20,13 @@ from ..dampers import Maxwell
 from ..options import get_options
 from ..weighting.filters import WEIGHTINGS
 from .closed_form import (
+    accuracy_verdict,
     closed_form_applies,
-    grid_block,
-    grid_speed_parts,
-    grid_terms,
     run_blocks,
     track_coefficients,
+    warn_accuracy,
 )
+from .kernel import delayed_variances, modal_stack, speed_parts, stack_eig
 from .model import ComfortModel, _wab_modal, as_spectrum
 from .prepared import BATCH_INSTEAD, refuse_nonlinear
 from .template import as_layout, reduced_batch
@@ -163,33 +163,33 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
     weighted = np.full((nwt, nv, ns, npt), np.nan)
     unweighted = np.full((nv, ns, npt), np.nan)
     ok = np.zeros((nv, ns), bool)
-    stiff = np.zeros(nv, bool)
+    est = np.zeros(nv)
     wabs = [_wab_modal(w)[1] for w in weightings]
     if nv and t.closed_form and closed_form_applies(spec) \
             and all(w is not None for w in wabs):
-        g, a1, a2 = (np.asarray(x, dtype=float) for x in track_coefficients(spec, sp))
-        terms = grid_terms(t.distances)
-        with np.errstate(all="ignore"):  # a1 = a2: refused by ``far``
-            parts = grid_speed_parts(sp, g, a1, a2, terms, wabs)
+        coef = [np.asarray(x, dtype=float).reshape(1, -1)
+                for x in track_coefficients(spec, sp)]
+        parts = speed_parts(sp[None, :], *coef, t.distances, wabs, policy)
         size = max(1, policy.grid_points // ns)
 
         def run(lo):
             sl = slice(lo, min(lo + size, nv))
             A, Ca = t.matrices(k[sl], c[sl], alpha[sl])
-            # inf/nan where poles meet or a vehicle is unstable: refused by the masks, and
-            # recomputed by the robust path (np.errstate is thread-safe, context-local)
+            # inf/nan where poles meet or a vehicle is unstable: refused by the kernel's
+            # mask, recomputed by the robust path (np.errstate is thread-safe)
             with np.errstate(all="ignore"):
-                weighted[:, sl], unweighted[sl], ok[sl], stiff[sl] = grid_block(
-                    t, A, Ca, sp, g, a1, a2, terms, parts, policy)
+                lam, Vs, Vis, cond = stack_eig(A, t.blocks)
+                stack = modal_stack(lam, Vs, Vis, cond, t.B, Ca, t.Da, wabs, t.distances,
+                                    policy, blocks=t.blocks)
+                weighted[:, sl], unweighted[sl], ok[sl] = delayed_variances(stack, parts)
+            est[sl] = stack.error
 
         run_blocks(run, range(0, nv, size), workers)
     # the assembly residualises k/c >= FAST_RATE (fewer states): not the template's matrix
-    residualised = k / c >= FAST_RATE
-    ok[residualised] = False
-    stiff &= ~residualised
+    ok[k / c >= FAST_RATE] = False
     fallback = ~ok
     status = np.full((nv, ns), "ok", dtype=object)
-    n_stiff = int(stiff.sum())
+    n_warned = int(np.count_nonzero(ok.any(axis=1) & (accuracy_verdict(est, policy) == 1)))
     others = []
     for i in np.flatnonzero(fallback.any(axis=1)):  # the robust path, one vehicle each
         idx = np.flatnonzero(fallback[i])
@@ -208,14 +208,10 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
                 unweighted[i, idx] = np.nan
                 status[i, idx] = _one_line(exc)
         # one summary of the accuracy warnings (per configuration), the others as they came
-        n_stiff += any(issubclass(w.category, NumericalAccuracyWarning) for w in caught)
+        n_warned += any(issubclass(w.category, NumericalAccuracyWarning) for w in caught)
         others += [w for w in caught if not issubclass(w.category, NumericalAccuracyWarning)]
     for w in others:
         warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-    if n_stiff:
-        warnings.warn(f"{n_stiff} configuration(s) have an eigenvalue above "
-                      f"{policy.stiff_rate:.0e} rad/s: their variances are accurate to about "
-                      "1e-14 x that rate only",
-                      NumericalAccuracyWarning, stacklevel=2)
+    warn_accuracy(n_warned, nv, policy, stacklevel=3)
     return GridVariances(weighted, unweighted, fallback, status.astype(str), t.points,
                          weightings)

@@ -39,7 +39,7 @@ from ..excitation.delays import PadeSettings
 from ..excitation.track import TrackSpectrum, track_spectrum
 from ..model.elements import VehicleDescription
 from ..model.vehicle import Vehicle
-from ..options import DEFAULT_POLICY, Policy, get_options
+from ..options import Policy, get_options
 from ..weighting.filters import WEIGHTINGS
 from .formulas import Z95 as Z95
 from .formulas import nmv_from_rms as nmv_from_rms
@@ -539,10 +539,10 @@ def _physical(vw: np.ndarray, vu: np.ndarray) -> bool:
 def __getattr__(name: str):
     # the former module constant: now a field of ayd_ss.options.Policy
     if name == "STIFF_RATE":
-        warnings.warn("ayd_ss.comfort.model.STIFF_RATE is deprecated: use "
-                      "ayd_ss.options.get_options().stiff_rate", DeprecationWarning,
-                      stacklevel=2)
-        return DEFAULT_POLICY.stiff_rate
+        warnings.warn("ayd_ss.comfort.model.STIFF_RATE is deprecated and no longer used: "
+                      "the exact method's error estimate decides (ayd_ss.options."
+                      "get_options().accuracy_limit)", DeprecationWarning, stacklevel=2)
+        return 2e9
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 

@@ -3,7 +3,7 @@
 :func:`prepare` does, once per vehicle and weighting, everything of the variance that does
 not depend on the speed or the track: the stability check, the eigendecomposition and the
 reduction of the paths track -> vehicle -> weighting to their pole-residue form
-(:func:`ayd_ss.comfort.closed_form.modal_form`), under one
+(:func:`ayd_ss.comfort.kernel.plant_modal`, a stack of one for the one kernel), under one
 :class:`~ayd_ss.options.Policy`. The variance methods (:mod:`ayd_ss.comfort.methods`) take
 a :class:`PreparedPlant`; :class:`~ayd_ss.comfort.model.ComfortModel` is the façade that
 builds one.
@@ -11,17 +11,15 @@ builds one.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import lru_cache
-from types import MappingProxyType
 
 import numpy as np
 
 from .._validation import check_stable, one_of
 from ..options import Policy
 from ..weighting.filters import WEIGHTINGS, wab_matrices
-from .closed_form import modal_form
+from .kernel import ModalStack, plant_modal, weighting_poles
 from .plant import Plant
 
 __all__ = ["PreparedPlant", "prepare", "weighting_modal", "refuse_nonlinear",
@@ -91,8 +89,9 @@ def refuse_nonlinear(vehicle, where: str, instead: str = NONLINEAR_INSTEAD) -> N
 
 @lru_cache(maxsize=8)
 def weighting_modal(weighting: str):
-    """The comfort filter ``(A, B, C, D)`` of ``weighting`` and its modal form ``(mu, rw)``
-    (poles and residues, None if ill-conditioned); shared by every model, read-only."""
+    """The comfort filter ``(A, B, C, D)`` of ``weighting`` and its pole-residue form
+    (:class:`~ayd_ss.comfort.kernel.WeightingPoles`, None if ill-conditioned); shared by
+    every model, read-only."""
     Aw, Bw, Cw, Dw = (np.array(x, dtype=float) for x in wab_matrices(weighting))
     if np.any(Dw != 0):
         raise ValueError("the comfort weighting must be strictly proper")
@@ -100,8 +99,8 @@ def weighting_modal(weighting: str):
     modal = None
     if np.linalg.cond(Vw) <= 1e8:
         rw = (Cw @ Vw)[0] * np.linalg.solve(Vw, Bw)[:, 0]  # residues of Wab at mu
-        modal = (mu, rw)
-    for a in (Aw, Bw, Cw, Dw, *(modal or ())):
+        modal = weighting_poles(mu, rw)
+    for a in (Aw, Bw, Cw, Dw):
         a.flags.writeable = False
     return (Aw, Bw, Cw, Dw), modal
 
@@ -118,8 +117,9 @@ class PreparedPlant:
         A name of :data:`ayd_ss.weighting.filters.WEIGHTINGS`.
     wab : tuple of ndarray
         ``(A, B, C, D)`` of the weighting filter (read-only).
-    modal : Mapping or None
-        The closed form's modal form (:func:`~ayd_ss.comfort.closed_form.modal_form`), None
+    modal : ModalStack or None
+        The closed form's modal form (:func:`~ayd_ss.comfort.kernel.plant_modal`, a stack of
+        one plant); None where the closed form cannot apply, ``modal.accepted[0]`` False
         where the policy refuses it (every speed then takes the Gramian + ``expm`` route).
     policy : Policy
         The thresholds the modal form was accepted under and the speeds are checked by.
@@ -128,13 +128,13 @@ class PreparedPlant:
     plant: Plant
     weighting: str
     wab: tuple
-    modal: Mapping | None
+    modal: ModalStack | None
     policy: Policy
 
     @property
     def closed_form(self) -> bool:
         """Whether the exact method's closed form is available (else Gramian + expm)."""
-        return self.modal is not None
+        return self.modal is not None and bool(self.modal.accepted[0])
 
 
 def prepare(plant: Plant, weighting: str, policy: Policy) -> PreparedPlant:
@@ -178,6 +178,5 @@ def prepare(plant: Plant, weighting: str, policy: Policy) -> PreparedPlant:
     lam, V = np.linalg.eig(plant.A)
     check_stable(plant.A, "the vehicle", eigenvalues=lam)
     wab, wab_modal = weighting_modal(weighting)
-    modal = modal_form(plant, lam, V, wab_modal, policy)
-    return PreparedPlant(plant, weighting, wab,
-                         None if modal is None else MappingProxyType(modal), policy)
+    return PreparedPlant(plant, weighting, wab, plant_modal(plant, lam, V, wab_modal, policy),
+                         policy)

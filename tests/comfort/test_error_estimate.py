@@ -62,7 +62,7 @@ def test_closed_form_estimate_bounds_the_real_error(name):
     ref, change = check.reference_variances(model, V)
     actual = _actual(model, ref)
     assert actual > 10 * change  # measurable: the reference is far more accurate
-    assert model.prepared.modal["error"] >= actual
+    assert model.prepared.modal.error[0] >= actual
 
 
 @pytest.mark.parametrize("name", GRAMIAN_CASES)
@@ -97,7 +97,7 @@ def test_result_above_the_tolerance_is_refused():
     # the estimate still bounds the number it would have given (conservatively here)
     model = _model(params, accuracy_limit=math.inf)
     ref, change = check.reference_variances(model, V)
-    assert 10 * change < _actual(model, ref) <= model.prepared.modal["error"]
+    assert 10 * change < _actual(model, ref) <= model.prepared.modal.error[0]
     # and the suggested method answers
     assert evaluate(veh, 300.0, method="frequency").center > 0
 
@@ -116,7 +116,7 @@ def test_ordinary_vehicle_is_unchanged_and_quiet():
         warnings.simplefilter("error")
         model = ComfortModel(Vehicle())
         exact = np.concatenate(model.variances(V))
-    assert model.prepared.modal["error"] < 1e-11
+    assert model.prepared.modal.error[0] < 1e-11
     ref, _ = check.reference_variances(model, V)
     assert np.max(np.abs(exact / ref - 1)) < 1e-11
 

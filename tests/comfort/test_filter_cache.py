@@ -1,4 +1,4 @@
-"""The closed form's per-speed factors are cached (issue 12): a warm cache changes no bit,
+"""The closed form's per-speed factors are cached: a warm cache changes no bit,
 and a batch of other speeds or another track never gets a stale entry."""
 
 import numpy as np
@@ -51,15 +51,15 @@ def test_a_batch_equals_its_speeds_one_at_a_time():
 def test_speed_batch_cache_is_bounded_in_bytes():
     """Distinct 20,000-speed batches (about 12 MB of factors each) do not pile up beyond
     the cache's byte bound; repeating one batch still hits."""
-    from ayd_ss.comfort import h2
+    from ayd_ss.comfort.methods import exact
 
     m = ComfortModel(Vehicle())
-    h2._filter_terms.cache_clear()
+    exact._speed_parts.cache_clear()
     base = np.linspace(10.0, 160.0, 20_000)
     for i in range(8):
         m.variances_batch(base + 1e-3 * i)
-    held = h2._filter_terms.cache_bytes()
-    assert 0 < held <= h2.FILTER_TERMS_BYTES
+    held = exact._speed_parts.cache_bytes()
+    assert 0 < held <= exact.SPEED_PARTS_BYTES
     again = m.variances_batch(base + 7e-3)
-    assert h2._filter_terms.cache_bytes() == held  # a hit adds nothing
+    assert exact._speed_parts.cache_bytes() == held  # a hit adds nothing
     assert np.array_equal(again[0], m.variances_batch(base + 7e-3)[0])

@@ -34,7 +34,7 @@ def _variances(params, kmh, **kw):
 def test_frequency_agrees_with_exact_on_fast_light_modes(name):
     params, kmh, tol = CASES[name]
     model, exact = _variances(params, kmh)
-    assert model.prepared.modal["error"] < tol / 10
+    assert model.prepared.modal.error[0] < tol / 10
     try:
         _, freq = _variances(params, kmh, method="frequency")
     except ConvergenceError as err:  # refusing is allowed, in one line

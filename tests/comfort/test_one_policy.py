@@ -1,6 +1,6 @@
-"""``nmv``, ``nmv_many``, the design grid and ``sweep`` decide the closed form's acceptance
-by one pair of functions with the one policy object in force, and the options object
-validates and restores itself."""
+"""``nmv``, ``nmv_many``, the design grid and ``sweep`` compute the closed form by one kernel
+function and decide its acceptance by one pair of functions, with the one policy object in
+force, and the options object validates and restores itself."""
 
 from __future__ import annotations
 
@@ -46,6 +46,40 @@ def test_every_entry_reaches_the_acceptance_functions_with_the_policy_in_force(s
     names = {n for n, _ in spy}
     assert names == {"vehicle_ok", "track_ok"}, entry
     assert all(p is policy for _, p in spy), entry
+
+
+@pytest.fixture
+def kernel_spy(monkeypatch):
+    """Record (stack size, speeds shape, policy) of every call of the one kernel."""
+    from ayd_ss.comfort import kernel
+
+    calls = []
+    real = kernel._delayed_variances
+
+    def wrapped(stack, sp):
+        calls.append((stack.rho_h.shape[0], sp.g.shape, stack.policy))
+        return real(stack, sp)
+
+    monkeypatch.setattr(kernel, "_delayed_variances", wrapped)
+    return calls
+
+
+@pytest.mark.parametrize("entry", list(ENTRIES))
+def test_every_entry_computes_through_the_one_kernel_with_the_policy_in_force(kernel_spy,
+                                                                              entry):
+    with set_options(track_pole_sep=3e-4) as policy:
+        ENTRIES[entry]()
+    assert kernel_spy, entry
+    assert all(p is policy for *_, p in kernel_spy), entry
+    shapes = {(b, g) for b, g, _ in kernel_spy}
+    if entry == "nmv":  # a stack of one plant at its speed
+        assert shapes == {(1, (1, 1))}
+    elif entry == "nmv_many":  # two plants, one speed each
+        assert shapes == {(2, (2, 1))}
+    elif entry == "grid":  # two plants at two shared speeds
+        assert shapes == {(2, (1, 2))}
+    else:  # the sweep, on the grid: its one configuration at its two speeds
+        assert shapes == {(1, (1, 2))}
 
 
 def test_one_policy_changes_every_route():

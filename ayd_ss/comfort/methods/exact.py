@@ -3,8 +3,9 @@
 Two routes to the same number:
 
 * the closed form (:func:`closed_form_variances`): the pole-residue form of the delayed
-  cross-correlations (:func:`ayd_ss.comfort.h2.shaped_delayed_variances`), batched over
-  speeds. It needs the spectrum's second-order shaping filter ``gain/((s+a1)(s+a2))``
+  cross-correlations (:func:`ayd_ss.comfort.kernel.delayed_variances`, the one kernel of
+  every closed-form caller, here a stack of one plant), batched over speeds. It needs the
+  spectrum's second-order shaping filter ``gain/((s+a1)(s+a2))``
   (``shaping_coefficients(speed)``, the ORE B176 form) and a well-conditioned modal form of
   vehicle and weighting;
 * the Gramian route (:func:`gramian_variances`, docs/model.md#model-variance): one Lyapunov
@@ -28,14 +29,18 @@ from ..._validation import NumericalAccuracyError, NumericalAccuracyWarning
 from ...options import DEFAULT_POLICY
 from .. import closed_form as _cf
 from ..caches import byte_bounded
-from ..closed_form import modal_form
-from ..h2 import shaped_delayed_variances
+from ..kernel import SpeedParts, delayed_variances, plant_modal, speed_parts
+from ..prepared import weighting_modal
 from ..robust import WeightedChain
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..prepared import PreparedPlant
 
-__all__ = ["modal_form", "closed_form_ok", "closed_form_variances", "gramian_variances",
+SPEED_PARTS_BYTES = 64 * 2 ** 20
+"""Bound of the cache of the kernel's per-batch speed parts (about 1.5 kB per speed with
+the reference vehicle's four wheelsets)."""
+
+__all__ = ["closed_form_ok", "closed_form_variances", "gramian_variances",
            "exact_variances", "DESCRIPTION"]
 
 DESCRIPTION = ("exact delays: pole-residue closed form, Gramian + expm where it would be "
@@ -52,47 +57,44 @@ def __getattr__(name: str):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _modal_ok(modal, a1, a2) -> np.ndarray:
-    """Per speed: the track-filter poles are far enough from the paths' poles and from
-    each other (:func:`ayd_ss.comfort.closed_form.track_ok`, the model's policy)."""
-    a1 = np.asarray(a1, dtype=float).reshape(1, -1)
-    a2 = np.asarray(a2, dtype=float).reshape(1, -1)
-    policy = modal["policy"]
-    filt = _track_filter(a1.tobytes() + a2.tobytes(), a1.shape[1], policy)
-    return _cf.track_ok(modal["poles"], a1, a2, policy, filt)[0]
+def _coefficients(spectrum, speeds: np.ndarray):
+    """``(g, a1, a2)`` of the track filter at each speed, each (1, s)."""
+    coef = _cf.track_coefficients(spectrum, speeds)
+    return tuple(np.asarray(x, dtype=float).reshape(1, -1) for x in coef)
 
 
-@byte_bounded(8 * 2 ** 20)
-def _track_filter(key: bytes, ns: int, policy):
-    """:func:`~ayd_ss.comfort.closed_form.track_filter` of the speeds' coefficients
-    ``a1, a2`` concatenated in ``key`` (cached: a damper sweep repeats its speeds;
-    read-only)."""
-    a1 = np.frombuffer(key, float, ns, 0).reshape(1, -1)
-    a2 = np.frombuffer(key, float, ns, 8 * ns).reshape(1, -1)
-    out = _cf.track_filter(a1, a2, policy)
-    for x in out:
-        x.flags.writeable = False
-    return out
+@byte_bounded(SPEED_PARTS_BYTES)
+def _speed_parts(key: bytes, ns: int, weighting: str, policy) -> SpeedParts:
+    """:func:`~ayd_ss.comfort.kernel.speed_parts` of the speeds, filter coefficients and
+    distances concatenated in ``key`` (cached, bounded in bytes: a damper sweep repeats
+    its speeds)."""
+    x = np.frombuffer(key, float)
+    sp, g, a1, a2 = (x[i * ns:(i + 1) * ns].reshape(1, ns) for i in range(4))
+    return speed_parts(sp, g, a1, a2, x[4 * ns:], (weighting_modal(weighting)[1],), policy)
+
+
+def _parts(prepared: PreparedPlant, speeds, g, a1, a2, distances) -> SpeedParts:
+    key = b"".join(np.ascontiguousarray(v, dtype=float).tobytes()
+                   for v in (speeds, g, a1, a2, distances))
+    return _speed_parts(key, g.shape[1], prepared.weighting, prepared.policy)
 
 
 def closed_form_ok(prepared: PreparedPlant, a1, a2) -> np.ndarray:
     """Per speed, whether the closed form accepts the track-filter poles ``-a1, -a2``
-    (all False when the model has no modal form)."""
-    a1, a2 = np.atleast_1d(a1), np.atleast_1d(a2)
-    if prepared.modal is None:
-        return np.zeros(a1.shape, bool)
-    return _modal_ok(prepared.modal, a1, a2)
+    (all False when the model has no accepted modal form)."""
+    a1 = np.atleast_1d(np.asarray(a1, dtype=float)).reshape(1, -1)
+    a2 = np.atleast_1d(np.asarray(a2, dtype=float)).reshape(1, -1)
+    modal = prepared.modal
+    if modal is None or not modal.accepted[0]:
+        return np.zeros(a1.shape[1], bool)
+    return _cf.track_ok(modal.poles, a1, a2, prepared.policy)[0]
 
 
-def _closed_batch(modal, g, a1, a2, taus):
-    v = shaped_delayed_variances(modal["paths"], g, a1, a2, taus)
-    npt = modal["npt"]
-    return v[:, :npt], v[:, npt:]
-
-
-def _closed_form_usable(spectrum) -> bool:
-    return (hasattr(spectrum, "shaping_coefficients")
-            and not hasattr(spectrum, "rate_shaping_matrices"))
+def _closed(prepared: PreparedPlant, speeds, g, a1, a2, distances, modal=None):
+    """The kernel on one plant: weighted, unweighted (s, p) and accepted (s,)."""
+    parts = _parts(prepared, speeds, g, a1, a2, distances)
+    w, u, ok = delayed_variances(prepared.modal if modal is None else modal, parts)
+    return w[0, 0], u[0], ok[0]
 
 
 def closed_form_variances(prepared: PreparedPlant, speed: float, spectrum, taus):
@@ -113,15 +115,19 @@ def closed_form_variances(prepared: PreparedPlant, speed: float, spectrum, taus)
         Weighted and unweighted variances per point; None if the modal form was refused,
         the spectrum has no second-order coefficients, or its poles come too close.
     """
-    modal = prepared.modal
-    if modal is None or not _closed_form_usable(spectrum):
+    if not prepared.closed_form or not _cf.closed_form_applies(spectrum):
         return None
-    g, a1, a2 = spectrum.shaping_coefficients(speed)
-    g, a1, a2 = np.array([g]), np.array([a1]), np.array([a2])
-    if not _modal_ok(modal, a1, a2)[0]:
-        return None
-    w, u = _closed_batch(modal, g, a1, a2, np.asarray(taus, dtype=float)[None, :])
-    return w[0], u[0]
+    g, a1, a2 = _coefficients(spectrum, np.array([float(speed)]))
+    plant = prepared.plant
+    taus = np.asarray(taus, dtype=float)
+    if np.array_equal(taus, plant.delays(speed)):
+        w, u, ok = _closed(prepared, np.array([[float(speed)]]), g, a1, a2, plant.distances)
+    else:  # other delays: the delays as distances at unit speed, in their own modal form
+        lam, V = np.linalg.eig(plant.A)
+        modal = plant_modal(plant, lam, V, weighting_modal(prepared.weighting)[1],
+                            prepared.policy, distances=taus)
+        w, u, ok = _closed(prepared, np.ones((1, 1)), g, a1, a2, taus, modal)
+    return (w[0], u[0]) if ok[0] else None
 
 
 def _shaping(spectrum, speed: float, form: str):
@@ -206,25 +212,21 @@ def exact_variances(prepared: PreparedPlant, speeds: np.ndarray, spectrum, *, pa
     """
     plant = prepared.plant
     sp = speeds
-    taus = plant.distances[None, :] / sp[:, None]
-    modal = prepared.modal
-    if modal is not None and _closed_form_usable(spectrum):
-        coef = np.array([spectrum.shaping_coefficients(v) for v in sp]).reshape(-1, 3)
-        g, a1, a2 = coef[:, 0], coef[:, 1], coef[:, 2]
-        ok = _modal_ok(modal, a1, a2)
+    npt = plant.Ca.shape[0]
+    if prepared.closed_form and _cf.closed_form_applies(spectrum):
+        g, a1, a2 = _coefficients(spectrum, sp)
+        vw, vu, ok = _closed(prepared, sp.reshape(1, -1), g, a1, a2, plant.distances)
     else:
+        vw, vu = np.empty((len(sp), npt)), np.empty((len(sp), npt))
         ok = np.zeros(len(sp), bool)
-    if ok.all():  # the usual case: no masks, no copies
-        vw, vu = _closed_batch(modal, g, a1, a2, taus)
-    else:
-        npt = plant.Ca.shape[0]
-        vw = np.empty((len(sp), npt))
-        vu = np.empty((len(sp), npt))
-        if np.any(ok):
-            vw[ok], vu[ok] = _closed_batch(modal, g[ok], a1[ok], a2[ok], taus[ok])
-        for i in np.flatnonzero(~ok):  # rare: the robust path, one speed at a time
-            vw[i], vu[i] = gramian_variances(prepared, float(sp[i]), spectrum, taus[i])
+    # the estimates do not depend on the speed: a route that cannot be vouched for is
+    # refused before it runs
     _check_accuracy(prepared, bool(ok.any()), not ok.all())
+    if not ok.all():  # rare: the robust path, one speed at a time
+        vw, vu = vw.copy(), vu.copy()
+        taus = plant.distances[None, :] / sp[:, None]
+        for i in np.flatnonzero(~ok):
+            vw[i], vu[i] = gramian_variances(prepared, float(sp[i]), spectrum, taus[i])
     return vw, vu
 
 
@@ -233,24 +235,26 @@ def _check_accuracy(prepared: PreparedPlant, closed: bool, gramian: bool) -> Non
     variances by the error estimate of the routes used
     (:func:`ayd_ss.comfort.closed_form.error_estimate`)."""
     policy = prepared.policy
-    est = prepared.modal["error"] if closed else 0.0
-    if est * 10 <= policy.accuracy_limit and not gramian:
+    est = float(prepared.modal.error[0]) if closed else 0.0
+    if not gramian and not _cf.accuracy_verdict(est, policy):
         return  # the usual case: the closed form's estimate is held by the modal form
     lam, V = np.linalg.eig(prepared.plant.A)
     if gramian:
         with np.errstate(all="ignore"):
             cond = float(np.linalg.cond(V, 1))
         est = max(est, _cf.error_estimate(lam, cond if np.isfinite(cond) else np.inf, True))
-    if est * 10 <= policy.accuracy_limit:
+    verdict = _cf.accuracy_verdict(est, policy)
+    if not verdict:
         return
     mag = np.abs(lam)
     what = (f"the exact method's error estimate {est:.1e} (relative, of a variance) "
-            f"{'exceeds' if est > policy.accuracy_limit else 'is within'} the tolerance "
+            f"{'exceeds' if verdict == 2 else 'is within'} the tolerance "
             f"accuracy_limit={policy.accuracy_limit:g}: the vehicle's poles span "
             f"{mag.min():.2g} to {mag.max():.2g} rad/s")
-    if est > policy.accuracy_limit:
+    if verdict == 2:
         raise NumericalAccuracyError(
             f"{what}; use method='frequency', or bring the fastest or slowest mode closer to "
             "the others (a stiffer-than-needed or very light part, a very soft suspension)")
     warnings.warn(what, NumericalAccuracyWarning, stacklevel=5)
+
 

@@ -1,0 +1,616 @@
+"""The closed-form exact-delay variance: one kernel for a stack of plants at many speeds.
+
+Every exact-delay variance the closed form gives goes through the two functions of this
+module: :func:`ayd_ss.nmv` (a stack of one plant at its speeds), :func:`ayd_ss.nmv_many`
+(``b`` plants, one speed each), the design grid and the sweeps (``b`` plants at ``s``
+speeds each).
+
+The variance of a point (docs/model.md#model-variance) is the pole-residue sum of the
+delayed cross-correlations of the paths ``W_ab(s) W_t(s) F_pj(s)`` from the white noise
+behind wheelset ``j``'s track input to point ``p``, with ``F_pj = V_z,pj + s V_zd,pj`` the
+vehicle's receptance and ``W_t = g / ((s + a1)(s + a2))`` the track filter (ORE B176). With
+``Phi_jl(D) = int h_j(t) h_l(t + D) dt`` the correlation of the paths' impulse responses,
+``var = sum_j Phi_jj(0) + 2 sum_{tau_j > tau_l} Phi_jl(tau_j - tau_l)``, a sum over the
+poles of the vehicle, of the weighting and of the track filter.
+
+It splits into what does not depend on the speed, per plant (:func:`modal_stack`: residues
+and values of the receptances at the mirrored poles, for one pole of each conjugate pair,
+so that real parts double them), and what depends only on the speed, per speed
+(:func:`speed_parts`: the track filter's factors and the delay exponentials of the
+weighting's poles); :func:`delayed_variances` combines them for every (plant, speed) pair.
+A speed enters through the delays ``tau_j = x_j / V`` only, so correlation terms of equal
+wheelset distance share their exponentials.
+
+Speed arrays have a leading axis of length 1 (the same speeds for every plant of the
+stack: the grid, a per-call batch of speeds) or ``b`` (each plant its own speeds:
+:func:`ayd_ss.nmv_many`); the kernel chooses the order of its products by that axis, not
+its formula.
+
+Whether the closed form may answer is decided by :func:`~ayd_ss.comfort.closed_form.
+vehicle_ok`, :func:`~ayd_ss.comfort.closed_form.track_ok` and the error estimate, with the
+thresholds of one :class:`~ayd_ss.options.Policy`, inside :func:`delayed_variances`; the
+caller sends what it refuses to the robust route (:mod:`ayd_ss.comfort.robust`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+import scipy.linalg as sla
+
+from ..options import Policy
+from . import closed_form as _cf
+
+__all__ = ["ModalStack", "SpeedParts", "stack_eig", "modal_stack", "plant_modal",
+           "speed_parts", "delayed_variances", "correlation_terms"]
+
+
+@dataclass(frozen=True, eq=False)
+class WeightingPoles:
+    """A weighting filter's pole-residue form as the kernel uses it (build with
+    :func:`weighting_poles`; read-only).
+
+    Attributes
+    ----------
+    mu, rw : ndarray
+        Its poles and residues, ``W(s) = sum rw / (s - mu)``.
+    mu_h, rw_h, om_w : ndarray (nm,)
+        One pole of each conjugate pair and the real poles, their residues and weights.
+    w_neg_mu : ndarray (nm,)
+        ``W(-mu_h)``.
+    s_mu : ndarray (2 nm,)
+        ``mu_h`` and ``-mu_h``: where the receptances are needed.
+    """
+
+    mu: np.ndarray
+    rw: np.ndarray
+    mu_h: np.ndarray
+    rw_h: np.ndarray
+    om_w: np.ndarray
+    w_neg_mu: np.ndarray
+    s_mu: np.ndarray
+
+    def at(self, s: np.ndarray) -> np.ndarray:
+        """``W`` at the points ``s`` (any shape)."""
+        return (1.0 / (s[..., None] - self.mu)) @ self.rw
+
+
+def weighting_poles(mu, rw) -> WeightingPoles:
+    """The :class:`WeightingPoles` of poles ``mu`` and residues ``rw`` (closed under
+    conjugation)."""
+    mu, rw = np.asarray(mu, dtype=complex), np.asarray(rw, dtype=complex)
+    if np.count_nonzero(mu.imag > 0) != np.count_nonzero(mu.imag < 0):
+        raise ValueError("the weighting's poles are not closed under conjugation")
+    keep = mu.imag >= 0
+    mu_h, rw_h = mu[keep], rw[keep]
+    out = WeightingPoles(mu, rw, mu_h, rw_h, np.where(mu_h.imag > 0, 2.0, 1.0),
+                         (1.0 / (-mu_h[:, None] - mu)) @ rw, np.concatenate([mu_h, -mu_h]))
+    for x in vars(out).values():
+        x.flags.writeable = False
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class ModalStack:
+    """Speed-independent closed-form data of ``b`` plants (build with :func:`modal_stack`).
+
+    Attributes
+    ----------
+    lam : ndarray (b, n)
+        Eigenvalues that reach the outputs.
+    lam_h, om_v : ndarray (b, nh)
+        One eigenvalue of each conjugate pair and the real ones, and their weights (2, 1;
+        0 for padding).
+    rho_h : ndarray (b, p, nw, nh)
+        Residues of ``F_pj`` at ``lam_h``; ``d`` (b, p, nw) its feed-through.
+    q_vehicle : ndarray (b, K nh, r)
+        The vehicle poles' correlation weights ``F_later(-lam) R_earlier(lam)``, summed
+        over the terms of each distinct distance, for the output rows: the points under
+        each weighting, then (if ``unweighted``) unweighted.
+    q_weighting : tuple of ndarray (b, K nm, p)
+        The same at each weighting's poles.
+    weightings : tuple of WeightingPoles
+    unweighted : bool
+    accepted : ndarray of bool (b,)
+        :func:`~ayd_ss.comfort.closed_form.vehicle_ok` under ``policy``.
+    error : ndarray (b,)
+        The closed form's error estimate (:func:`~ayd_ss.comfort.closed_form.error_estimate`).
+    terms : tuple
+        :func:`correlation_terms` of the wheelset distances.
+    poles : ndarray (b, P)
+        The paths' poles for :func:`~ayd_ss.comfort.closed_form.track_ok`: ``lam_h`` and
+        the weightings'.
+    policy : Policy
+    """
+
+    lam: np.ndarray
+    lam_h: np.ndarray
+    om_v: np.ndarray
+    rho_h: np.ndarray
+    d: np.ndarray
+    q_vehicle: np.ndarray
+    q_weighting: tuple
+    weightings: tuple
+    unweighted: bool
+    accepted: np.ndarray
+    error: np.ndarray
+    terms: tuple
+    poles: np.ndarray
+    policy: Policy
+
+    @property
+    def npoints(self) -> int:
+        return self.d.shape[1]
+
+
+@dataclass(frozen=True, eq=False)
+class SpeedParts:
+    """What :func:`delayed_variances` needs of the speeds alone (build with
+    :func:`speed_parts`); leading axis 1 (shared by every plant) or ``b``."""
+
+    g: np.ndarray  # (bs, s)
+    a1: np.ndarray
+    a2: np.ndarray
+    sr: np.ndarray  # (bs, s, 4): -a1, -a2, a1, a2
+    ex_m: np.ndarray  # (bs, s, 2, nw, nw): the track-pole terms' weights
+    tau: np.ndarray  # (bs, s, K): delays of the distinct distances
+    plan: tuple
+    clip: float
+    weightings: tuple  # per weighting: (X_m (bs, s, K nm), Wr (bs, s, 4))
+    terms: tuple
+    filt: tuple  # closed_form.track_filter of a1, a2
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes of its own arrays (for the caches bounded in bytes)."""
+        arrays = [self.g, self.a1, self.a2, self.sr, self.ex_m, self.tau, *self.filt,
+                  *(x for w in self.weightings for x in w)]
+        return int(sum(a.nbytes for a in arrays))
+
+
+@lru_cache(maxsize=16)
+def _pair_terms(distances: tuple[float, ...]):
+    """(later, earlier, weight) of the correlation terms: each pair once with weight 2
+    when the distances differ (the later wheelset is the same at every speed), both orders
+    with weight 1 when they are equal, and the diagonal with weight 1."""
+    later, earlier, weight = [], [], []
+    nw = len(distances)
+    for a in range(nw):
+        for b in range(a + 1, nw):
+            if distances[a] == distances[b]:
+                later += [a, b]
+                earlier += [b, a]
+                weight += [1.0, 1.0]
+            else:
+                j, m = (a, b) if distances[a] > distances[b] else (b, a)
+                later.append(j)
+                earlier.append(m)
+                weight.append(2.0)
+    later += list(range(nw))
+    earlier += list(range(nw))
+    weight += [1.0] * nw
+    return np.array(later), np.array(earlier), np.array(weight)
+
+
+@lru_cache(maxsize=16)
+def _correlation_terms(key: bytes):
+    x = np.frombuffer(key, float)
+    later, earlier, weight = _pair_terms(tuple(x.tolist()))
+    D = np.abs(x[later] - x[earlier])
+    u, inv = np.unique(D, return_inverse=True)
+    G = np.zeros((len(u), len(later)))
+    G[inv, np.arange(len(later))] = weight
+    plan, clip = _exp_plan(u)
+    out = (later, earlier, weight, D, u, np.ascontiguousarray(G.T), tuple(plan), clip)
+    for a in out:
+        if isinstance(a, np.ndarray):
+            a.flags.writeable = False
+    return out
+
+
+def correlation_terms(distances) -> tuple:
+    """Correlation terms grouped by their wheelset distance.
+
+    Parameters
+    ----------
+    distances : array_like (nw,)
+        Wheelset distances (m) behind the leading one, or delays (s) at unit speed.
+
+    Returns
+    -------
+    tuple
+        ``(later, earlier, weight, D, u, GT, plan, clip)``: the terms (each pair once with
+        weight 2 when its distances differ, both orders with weight 1 when equal, the
+        diagonal), each term's distance ``D``, the distinct distances ``u``, the grouping
+        ``GT`` (nterms, len(u)) with ``GT[t, k] = weight_t`` where ``D_t = u_k``, and the
+        plan of the delay exponentials (:func:`_exp_plan`). Read-only, cached.
+    """
+    x = np.ascontiguousarray(distances, dtype=float).ravel()
+    return _correlation_terms(x.tobytes())
+
+
+def _exp_plan(u: np.ndarray) -> tuple[list, float]:
+    """How to get ``exp(lam u_k / V)`` for each distinct distance ``u_k`` (ascending).
+
+    Returns
+    -------
+    plan : list
+        Per ``k``: None (``u_k = 0``: 1), ``()`` (its own exponential) or ``(i, j)`` with
+        ``u_k = u_i + u_j`` to 1e-14 relative (the product of theirs: for the reference,
+        ``2 ac = 2 ab + (2 ac - 2 ab)`` and ``2 ac + 2 ab``, two complex exponentials
+        per pole and speed instead of four).
+    clip : float
+        Exponents below ``-clip`` are set to zero before the products, so that no product
+        of the largest chain of factors leaves the normal range (``exp(-700)``).
+    """
+    u = u.tolist()
+    plan, done, factors = [], [], {}
+    for k, x in enumerate(u):
+        how = () if x else None
+        for i in done:
+            for j in done:
+                if i <= j and abs(u[i] + u[j] - x) <= 1e-14 * x:
+                    how = (i, j)
+        if how is not None:
+            done.append(k)
+            factors[k] = 1 if how == () else factors[how[0]] + factors[how[1]]
+        plan.append(how)
+    return plan, 700.0 / max(factors.values(), default=1)
+
+
+def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, *,
+                blocks=None, unweighted: bool = True) -> ModalStack:
+    """The speed-independent part of the closed form for a stack of ``b`` plants.
+
+    Parameters
+    ----------
+    lam : ndarray (b, n')
+        Eigenvalues of the blocks that reach the outputs, concatenated.
+    Vs, Vis : list of ndarray (b, m, m)
+        Eigenvectors and their inverses per block.
+    cond : ndarray (b,)
+        1-norm condition number of the (block-diagonal) eigenvector matrix.
+    B : ndarray (n, 2 nw)
+        Track inputs ``[z_j, z_j']`` (shared by the stack).
+    Ca : ndarray (b, p, n)
+        Output rows.
+    Da : ndarray (p, 2 nw)
+        Feed-through (zero on the rate inputs: the caller checks).
+    wabs : sequence of WeightingPoles
+    distances : ndarray (nw,)
+        Wheelset distances (m) behind the leading one (or delays at unit speed).
+    policy : Policy
+    blocks : sequence of index arrays, optional
+        State indices of each block (default: one block of every state).
+    unweighted : bool
+        Also the unweighted variances.
+
+    Returns
+    -------
+    ModalStack
+    """
+    nw = B.shape[1] // 2
+    nb, npt = Ca.shape[0], Ca.shape[1]
+    terms = correlation_terms(distances)
+    later, earlier, GT = terms[0], terms[1], terms[5]
+    K = GT.shape[1]
+    if blocks:
+        ct_ = np.concatenate([Ca[:, :, blk] @ V for blk, V in zip(blocks, Vs)], axis=2)
+        bt = np.concatenate([Vi @ B[blk] for blk, Vi in zip(blocks, Vis)], axis=1)
+    else:
+        ct_, bt = Ca @ Vs[0], Vis[0] @ B
+    n = lam.shape[1]
+    # residues rho[b, p, j, k] of F_pj = V_z + s V_zd at lam_k, feed-through d[b, p, j]
+    rho = ct_[:, :, None, :] * (bt[:, :, :nw] + lam[:, :, None] * bt[:, :, nw:]
+                                ).transpose(0, 2, 1)[:, None]
+    d = Ca @ B[:, nw:] + Da[:, :nw]
+    # real systems: one pole of each conjugate pair (weight 2) and the real poles (1)
+    if nb == 1:
+        keep = lam[0].imag >= 0
+        lam_h = lam[:, keep]
+        rho_h = rho[..., keep]
+        om_v = (lam_h.imag > 0) + 1.0
+    else:
+        up = np.argsort(lam.imag < 0, axis=1, kind="stable")  # Im >= 0 first
+        nh = int((lam.imag >= 0).sum(axis=1).max())
+        lam_h = np.take_along_axis(lam, up[:, :nh], axis=1)
+        rho_h = np.take_along_axis(rho, up[:, None, None, :nh], axis=3)
+        om_v = np.where(lam_h.imag > 0, 2.0, np.where(lam_h.imag == 0, 1.0, 0.0))
+    nh = lam_h.shape[1]
+    # F_pj at -lam_h and at +-mu_h of every weighting, in one product
+    at = np.concatenate([-lam_h, *(np.broadcast_to(w.s_mu, (nb, len(w.s_mu))) if nb > 1
+                                   else w.s_mu[None] for w in wabs)], axis=1)
+    f_at = d[..., None] + (rho.reshape(nb, npt * nw, n) @ (1.0 / (at[:, None, :]
+                           - lam[:, :, None]))).reshape(nb, npt, nw, -1)
+
+    def grouped(mirror, R):  # terms summed per distinct distance: (b, K, m, p)
+        Q = mirror[:, :, later] * R[:, :, earlier]  # (b, p, t, m)
+        return (Q.transpose(0, 1, 3, 2) @ GT).transpose(0, 3, 2, 1)
+
+    q_unw = grouped(f_at[..., :nh], rho_h)  # (b, K, nh, p)
+    rows, q_mu = [], []
+    i = nh
+    for w in wabs:
+        # weighted: the vehicle poles' weights times W(lam) W(-lam)
+        wfac = w.at(lam_h) * w.at(-lam_h)  # (b, nh)
+        rows.append(q_unw * wfac[:, None, :, None])
+        nm = len(w.mu_h)
+        q_mu.append(grouped(f_at[..., i + nm:i + 2 * nm] * w.w_neg_mu,
+                            f_at[..., i:i + nm] * w.rw_h).reshape(nb, K * nm, npt))
+        i += 2 * nm
+    if unweighted:
+        rows.append(q_unw)
+    q_vehicle = np.concatenate(rows, axis=3).reshape(nb, K * nh, -1)
+    mus = [w.mu for w in wabs]
+    # one pole of each pair has the magnitudes and distances of both
+    accepted = _cf.vehicle_ok(lam_h, cond, mus, policy)
+    error = _cf.error_estimate(lam_h, cond)
+    poles = np.concatenate([lam_h, *(np.broadcast_to(mu, (nb, len(mu))) if nb > 1
+                                     else mu[None] for mu in mus)], axis=1)
+    return ModalStack(lam, lam_h, om_v, rho_h, d, q_vehicle, tuple(q_mu), tuple(wabs),
+                      unweighted, accepted, np.atleast_1d(error), terms, poles, policy)
+
+
+def stack_eig(A: np.ndarray, blocks=()):
+    """Stacked eigendecompositions of the independent blocks of ``A`` (b, n, n).
+
+    Parameters
+    ----------
+    A : ndarray (b, n, n)
+    blocks : sequence of index arrays
+        State indices of the independent diagonal blocks that reach the outputs (empty:
+        one block of every state).
+
+    Returns
+    -------
+    lam : ndarray (b, n')
+        Eigenvalues of the blocks, concatenated.
+    Vs, Vis : list of ndarray
+        Eigenvectors per block and their inverses (NaN where singular).
+    cond : ndarray (b,)
+        1-norm condition number of the block-diagonal eigenvector matrix.
+    """
+    nb = A.shape[0]
+    lams, Vs, Vis = [], [], []
+    nv = nvi = np.zeros(nb)
+    for blk in blocks or (np.arange(A.shape[1]),):
+        lam_b, V = np.linalg.eig(A[:, blk][:, :, blk])
+        # singular V: caught by the condition test. np.errstate, not catch_warnings: the
+        # blocks run in threads, and catch_warnings is not thread-safe
+        with np.errstate(all="ignore"):
+            try:
+                Vi = np.linalg.inv(V)
+            except np.linalg.LinAlgError:
+                Vi = np.stack([_safe_inv(v) for v in V])
+        nv = np.maximum(nv, np.abs(V).sum(axis=1).max(axis=1))
+        nvi = np.maximum(nvi, np.abs(Vi).sum(axis=1).max(axis=1))
+        lams.append(lam_b)
+        Vs.append(V)
+        Vis.append(Vi)
+    return np.concatenate(lams, axis=1), Vs, Vis, nv * nvi
+
+
+def _safe_inv(v):
+    try:
+        return np.linalg.inv(v)
+    except np.linalg.LinAlgError:
+        return np.full(v.shape, np.nan, dtype=v.dtype)
+
+
+def _inverse(V: np.ndarray) -> np.ndarray | None:
+    """``V^-1`` by LAPACK ``getrf``/``getri`` (half the overhead of ``np.linalg.inv`` at this
+    size), or None if ``V`` is exactly singular."""
+    getrf, getri = sla.lapack.get_lapack_funcs(("getrf", "getri"), (V,))
+    lu, piv, info = getrf(V)
+    if info != 0:
+        return None
+    Vi, info = getri(lu, piv)
+    return Vi if info == 0 else None
+
+
+def plant_modal(plant, lam, V, wab_modal, policy: Policy, distances=None
+                ) -> ModalStack | None:
+    """The :class:`ModalStack` of one plant (a stack of one), or None.
+
+    Parameters
+    ----------
+    plant : Plant
+    lam, V : ndarray
+        Eigenvalues and eigenvectors of ``plant.A``.
+    wab_modal : WeightingPoles or None
+        The weighting filter's pole-residue form.
+    policy : Policy
+    distances : ndarray (nw,), optional
+        Wheelset distances (default: the plant's).
+
+    Returns
+    -------
+    ModalStack or None
+        None when the closed form cannot apply at all: no modal form of the weighting, a
+        direct feed-through of the rate inputs (``s V_zd`` would be improper) or a
+        singular eigenvector matrix. A plant the policy refuses
+        (:func:`~ayd_ss.comfort.closed_form.vehicle_ok`) is returned with
+        ``accepted = False``, for its error estimate.
+    """
+    if wab_modal is None or plant.Da[:, plant.nw:].any():
+        return None
+    Vi = _inverse(V)
+    if Vi is None:
+        return None
+    cond = np.abs(V).sum(axis=0).max() * np.abs(Vi).sum(axis=0).max()  # 1-norm
+    return modal_stack(lam[None, :], [V[None]], [Vi[None]], np.array([cond]), plant.B,
+                       plant.Ca[None], plant.Da, (wab_modal,),
+                       plant.distances if distances is None else distances, policy)
+
+
+def speed_parts(speeds, g, a1, a2, distances, wabs, policy: Policy) -> SpeedParts:
+    """The speed-dependent, plant-independent part of the closed form.
+
+    Parameters
+    ----------
+    speeds : ndarray (bs, s)
+        m/s (or 1 with ``distances`` as delays); ``bs`` is 1 or the stack's ``b``.
+    g, a1, a2 : ndarray (bs, s)
+        Track filter ``g / ((s + a1)(s + a2))`` at each speed.
+    distances : ndarray (nw,)
+        Wheelset distances (m).
+    wabs : sequence of WeightingPoles
+        As :func:`modal_stack`.
+    policy : Policy
+
+    Returns
+    -------
+    SpeedParts
+    """
+    terms = correlation_terms(distances)
+    later, earlier, weight, D, u = terms[:5]
+    bs, ns = speeds.shape
+    nw = int(later.max()) + 1
+    with np.errstate(all="ignore"):  # a1 = a2: refused by track_ok
+        aa = np.stack([a1, a2], axis=-1)  # (bs, s, 2)
+        sr = np.concatenate([-aa, aa], axis=-1)  # (bs, s, 4): W_t's poles, then mirrored
+        gg = g * g
+        # residue of W_t W_t(-s) at -a: g^2 / ((a_other - a) 2 a (a1 + a2))
+        coef = gg[..., None] / ((aa[..., ::-1] - aa) * 2.0 * aa * (a1 + a2)[..., None])
+        dt = D / speeds[..., None]  # (bs, s, t): delay between the term's wheelsets
+        ex = np.exp(-aa[..., None] * dt[:, :, None, :]) * weight * coef[..., None]
+        ex_m = np.zeros((bs, ns, 2, nw, nw))  # the same as a matrix over (later, earlier)
+        ex_m[..., later, earlier] = ex
+        tau = u / speeds[..., None]  # (bs, s, K)
+        per_w = []
+        for w in wabs:
+            m2 = w.mu_h * w.mu_h
+            c_m = gg[..., None] * w.om_w / ((a1 * a1)[..., None] - m2) / (
+                (a2 * a2)[..., None] - m2)
+            X_m = np.exp(tau[..., None] * w.mu_h) * c_m[:, :, None, :]  # (bs, s, K, nm)
+            Wr = w.at(sr).real  # (bs, s, 4): W at -a1, -a2, a1, a2
+            per_w.append((X_m.reshape(bs, ns, -1), Wr[..., :2] * Wr[..., 2:]))
+    out = SpeedParts(g, a1, a2, sr, ex_m, tau, terms[6], terms[7], tuple(per_w), terms,
+                     _cf.track_filter(a1, a2, policy))
+    for x in (out.sr, out.ex_m, out.tau, *out.filt, *(x for w in per_w for x in w)):
+        x.flags.writeable = False
+    return out
+
+
+def delayed_variances(stack: ModalStack, sp: SpeedParts):
+    """Weighted and unweighted variances of every plant of a stack at every speed.
+
+    Parameters
+    ----------
+    stack : ModalStack
+        ``b`` plants.
+    sp : SpeedParts
+        ``s`` speeds, shared (leading axis 1) or per plant (leading axis ``b``); built
+        with the weightings and distances of ``stack``.
+
+    Returns
+    -------
+    weighted : ndarray (nweight, b, s, p)
+    unweighted : ndarray (b, s, p) or None
+        None unless the stack was built with ``unweighted=True``.
+    ok : ndarray of bool (b, s)
+        Accepted: :func:`~ayd_ss.comfort.closed_form.vehicle_ok` of the plant,
+        :func:`~ayd_ss.comfort.closed_form.track_ok` of the speed, an error estimate
+        within ``policy.accuracy_limit``, every value finite and > 0. The caller sends the
+        rest to the robust route.
+
+    Examples
+    --------
+    One first-order path ``F = 1/(s + 1)`` behind one wheelset: the unweighted variance
+    of ``g / ((s + 1)(s + 2)(s + 3))`` is ``g^2 / 120``.
+
+    >>> import numpy as np
+    >>> from ayd_ss.options import Policy
+    >>> pol = Policy()
+    >>> wab = weighting_poles([-1e3], [1e3])  # a first-order low-pass, W(0) = 1
+    >>> one = np.ones((1, 1, 1))
+    >>> st = modal_stack(np.array([[-1.0 + 0j]]), [one], [one], np.array([1.0]),
+    ...                  np.array([[1.0, 0.0]]), one, np.zeros((1, 2)), [wab],
+    ...                  np.zeros(1), pol)
+    >>> g = np.ones((1, 1))
+    >>> w, u, ok = delayed_variances(st, speed_parts(g, g, 2 * g, 3 * g, np.zeros(1),
+    ...                                               [wab], pol))
+    >>> round(float(u[0, 0, 0]) * 120, 12), bool(ok[0, 0])
+    (1.0, True)
+    """
+    # inf/nan where a track pole meets a path pole: refused by the mask (np.errstate is
+    # thread-safe and context-local)
+    with np.errstate(all="ignore"):
+        return _delayed_variances(stack, sp)
+
+
+def _delayed_variances(stack: ModalStack, sp: SpeedParts):
+    plan, clip = sp.plan, sp.clip
+    nb, npt, nw, nh = stack.rho_h.shape
+    bs, ns = sp.g.shape
+    K = sp.tau.shape[2]
+    shared = bs == 1
+    lam_h, om_v, rho_h = stack.lam_h, stack.om_v, stack.rho_h
+    # the vehicle poles' factor per speed: exp(lam tau_k) W_t(lam) W_t(-lam)
+    l2 = lam_h * lam_h
+    if shared:
+        g2, a12, a22 = (sp.g[0] ** 2)[:, None], (sp.a1[0] ** 2)[:, None], (
+            sp.a2[0] ** 2)[:, None]  # (s, 1)
+    else:
+        g2, a12, a22 = (sp.g ** 2)[..., None], (sp.a1 ** 2)[..., None], (
+            sp.a2 ** 2)[..., None]  # (b, s, 1)
+    l2s = l2[:, None, :]
+    c_v = g2 * om_v[:, None, :] / ((a12 - l2s) * (a22 - l2s))  # (b, s, nh)
+    X_v = np.empty((nb, ns, K, nh), dtype=complex)
+    for kk, how in enumerate(plan):  # exp(lam u_k / V), by products where possible
+        if how is None:
+            X_v[:, :, kk] = 1.0
+        elif how == ():
+            arg = sp.tau[:, :, kk, None] * lam_h[:, None, :]
+            e = np.exp(arg)
+            # below exp(-clip) a term is 0 to any accuracy that matters (the diagonal
+            # terms have factor 1); zeroing it keeps the products out of the subnormal
+            # range, where the arithmetic is about 100x slower
+            e[arg.real < -clip] = 0.0
+            X_v[:, :, kk] = e
+        else:
+            np.multiply(X_v[:, :, how[0]], X_v[:, :, how[1]], out=X_v[:, :, kk])
+    X_v *= c_v[:, :, None, :]
+    out = (X_v.reshape(nb, ns, K * nh) @ stack.q_vehicle).real  # (b, s, r)
+    # the receptances at the track poles -a and at +a (real points) at every speed: one
+    # pole of each conjugate pair counts twice (real parts), in real arithmetic
+    x = sp.sr.reshape(bs, 1, -1) - lam_h.real[:, :, None]  # (b, nh, 4 s)
+    y = lam_h.imag[:, :, None]
+    den = om_v[:, :, None] / (x * x + y * y)
+    rh = rho_h.reshape(nb, npt * nw, nh)
+    Vr = (stack.d.reshape(nb, -1, 1) + np.ascontiguousarray(rh.real) @ (x * den)
+          - np.ascontiguousarray(rh.imag) @ (y * den)).reshape(nb, npt, nw, ns, 4)
+    # S_a = sum_jl F_j(+a) ex_a[j, l] F_l(-a) per track pole a: the weightings only scale it
+    if shared:  # (s, 4, j, b p): one small product per speed
+        F = np.ascontiguousarray(Vr.transpose(3, 4, 2, 0, 1)).reshape(ns, 4, nw, nb * npt)
+        S = (F[:, 2:] * (sp.ex_m[0] @ F[:, :2])).sum(axis=2)  # (s, 2, b p)
+        S = S.reshape(ns, 2, nb, npt).transpose(2, 0, 1, 3)  # (b, s, 2, p)
+    else:
+        F = Vr.transpose(0, 3, 4, 2, 1)  # (b, s, 4, j, p)
+        S = (F[:, :, 2:] * (sp.ex_m @ F[:, :, :2])).sum(axis=3)  # (b, s, 2, p)
+    nwt = len(stack.weightings)
+    weighted = np.empty((nwt, nb, ns, npt))
+    for i, (q_mu, (X_m, wfac)) in enumerate(zip(stack.q_weighting, sp.weightings)):
+        wv = out[:, :, i * npt:(i + 1) * npt]
+        if shared:  # one product for the whole stack: X_m is the same for every plant
+            Qm = q_mu.reshape(nb, K * len(stack.weightings[i].mu_h), npt)
+            wv += (X_m[0] @ Qm.transpose(1, 0, 2).reshape(Qm.shape[1], -1)
+                   ).real.reshape(ns, nb, npt).transpose(1, 0, 2)
+        else:
+            wv += (X_m @ q_mu).real
+        f = wfac[0][None, :, :, None] if shared else wfac[..., None]
+        wv += (S * f).sum(axis=2)
+        weighted[i] = wv
+    unw = None
+    if stack.unweighted:
+        unw = out[:, :, nwt * npt:] + S.sum(axis=2)
+    policy = stack.policy
+    ok = _cf.track_ok(stack.poles, sp.a1, sp.a2, policy, sp.filt)
+    ok &= (stack.accepted & (stack.error <= policy.accuracy_limit))[:, None]
+    for v, axes in ((weighted, (0, 3)), (unw, 2)):
+        # finite and > 0 (NaN fails both comparisons): two reductions in the usual case
+        if v is not None and not (v.min() > 0 and v.max() < np.inf):
+            ok &= np.all(np.isfinite(v) & (v > 0), axis=axes)
+    return weighted, unw, ok
