@@ -153,6 +153,7 @@ class SpeedParts:
     g: np.ndarray  # (bs, s)
     a1: np.ndarray
     a2: np.ndarray
+    squares: tuple  # g^2, a1^2, a2^2 as (s, 1) when shared, else (bs, s, 1)
     sr: np.ndarray  # (bs, s, 4): -a1, -a2, a1, a2
     ex_m: np.ndarray  # (bs, s, 2, nw, nw): the track-pole terms' weights
     tau: np.ndarray  # (bs, s, K): delays of the distinct distances
@@ -165,7 +166,8 @@ class SpeedParts:
     @property
     def nbytes(self) -> int:
         """Bytes of its own arrays (for the caches bounded in bytes)."""
-        arrays = [self.g, self.a1, self.a2, self.sr, self.ex_m, self.tau, *self.filt,
+        arrays = [self.g, self.a1, self.a2, *self.squares, self.sr, self.ex_m, self.tau,
+                  *self.filt,
                   *(x for w in self.weightings for x in w)]
         return int(sum(a.nbytes for a in arrays))
 
@@ -487,9 +489,11 @@ def speed_parts(speeds, g, a1, a2, distances, wabs, policy: Policy) -> SpeedPart
             X_m = np.exp(tau[..., None] * w.mu_h) * c_m[:, :, None, :]  # (bs, s, K, nm)
             Wr = w.at(sr).real  # (bs, s, 4): W at -a1, -a2, a1, a2
             per_w.append((X_m.reshape(bs, ns, -1), Wr[..., :2] * Wr[..., 2:]))
-    out = SpeedParts(g, a1, a2, sr, ex_m, tau, terms[6], terms[7], tuple(per_w), terms,
-                     _cf.track_filter(a1, a2, policy))
-    for x in (out.sr, out.ex_m, out.tau, *out.filt, *(x for w in per_w for x in w)):
+    squares = tuple((x * x)[0][:, None] if bs == 1 else (x * x)[..., None] for x in (g, a1, a2))
+    out = SpeedParts(g, a1, a2, squares, sr, ex_m, tau, terms[6], terms[7], tuple(per_w),
+                     terms, _cf.track_filter(a1, a2, policy))
+    for x in (out.sr, out.ex_m, out.tau, *squares, *out.filt,
+              *(x for w in per_w for x in w)):
         x.flags.writeable = False
     return out
 
@@ -549,14 +553,8 @@ def _delayed_variances(stack: ModalStack, sp: SpeedParts):
     shared = bs == 1
     lam_h, om_v, rho_h = stack.lam_h, stack.om_v, stack.rho_h
     # the vehicle poles' factor per speed: exp(lam tau_k) W_t(lam) W_t(-lam)
-    l2 = lam_h * lam_h
-    if shared:
-        g2, a12, a22 = (sp.g[0] ** 2)[:, None], (sp.a1[0] ** 2)[:, None], (
-            sp.a2[0] ** 2)[:, None]  # (s, 1)
-    else:
-        g2, a12, a22 = (sp.g ** 2)[..., None], (sp.a1 ** 2)[..., None], (
-            sp.a2 ** 2)[..., None]  # (b, s, 1)
-    l2s = l2[:, None, :]
+    l2s = (lam_h * lam_h)[:, None, :]
+    g2, a12, a22 = sp.squares
     c_v = g2 * om_v[:, None, :] / ((a12 - l2s) * (a22 - l2s))  # (b, s, nh)
     X_v = np.empty((nb, ns, K, nh), dtype=complex)
     for kk, how in enumerate(plan):  # exp(lam u_k / V), by products where possible

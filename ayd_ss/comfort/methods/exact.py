@@ -74,8 +74,8 @@ def _speed_parts(key: bytes, ns: int, weighting: str, policy) -> SpeedParts:
 
 
 def _parts(prepared: PreparedPlant, speeds, g, a1, a2, distances) -> SpeedParts:
-    key = b"".join(np.ascontiguousarray(v, dtype=float).tobytes()
-                   for v in (speeds, g, a1, a2, distances))
+    key = np.concatenate([speeds.ravel(), g.ravel(), a1.ravel(), a2.ravel(),
+                          distances]).tobytes()
     return _speed_parts(key, g.shape[1], prepared.weighting, prepared.policy)
 
 
