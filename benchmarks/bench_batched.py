@@ -12,7 +12,7 @@ different (random ``k`` in [1e6, 1e8] N/m, ``c`` in [1e4, 5e6] N s/m, ``alpha`` 
 
 Rates are given two ways: per wall-clock second and per CPU second of this process
 (``time.process_time``). On a machine loaded by other users the wall rate is what this
-process got, the CPU rate what it would get on idle cores (``workers`` threads share the
+process got, the CPU rate what it would get on idle cores (``jobs`` threads share the
 same CPU budget, so their CPU rate shows the threading overhead, their wall rate the gain
 when a second core is free).
 
@@ -100,12 +100,12 @@ def main() -> None:
     # -- throughput of nmv_many ------------------------------------------------------
     for n in (10_000, 100_000):
         v, k, c, a = draw(n)
-        for workers in (1, 2):
-            res, wall, cpu = timed(lambda w=workers, x=(v, k, c, a): nmv_many_result(
-                *x, workers=w))
-            line(f"nmv_many N={n} workers={workers}, wall", n / wall, "cfg/s", base_wall,
+        for jobs in (1, 2):
+            res, wall, cpu = timed(lambda w=jobs, x=(v, k, c, a): nmv_many_result(
+                *x, jobs=w))
+            line(f"nmv_many N={n} jobs={jobs}, wall", n / wall, "cfg/s", base_wall,
                  "per-call")
-            line(f"nmv_many N={n} workers={workers}, CPU", n / cpu, "cfg/CPU-s", base_cpu,
+            line(f"nmv_many N={n} jobs={jobs}, CPU", n / cpu, "cfg/CPU-s", base_cpu,
                  "per-call", f"  fallbacks {res.n_fallback}")
     # -- the design grid: one eigendecomposition per configuration, 50 speeds each ---------
     speeds = np.linspace(40.0, 350.0, 50) / 3.6
@@ -123,12 +123,12 @@ def main() -> None:
     line("per-vehicle variances_batch loop, wall", pv_wall, "pt/s")
     line("per-vehicle variances_batch loop, CPU", pv_cpu, "pt/CPU-s")
     npts = len(k) * len(speeds)
-    for workers in (1, 2):
-        g, wall, cpu = timed(lambda w=workers: grid_variances(None, speeds, k, c, np.radians(a),
-                                                              workers=w))
-        line(f"grid_variances 1e4 x 50 workers={workers}, wall", npts / wall, "pt/s", pv_wall,
+    for jobs in (1, 2):
+        g, wall, cpu = timed(lambda w=jobs: grid_variances(None, speeds, k, c, np.radians(a),
+                                                           jobs=w))
+        line(f"grid_variances 1e4 x 50 jobs={jobs}, wall", npts / wall, "pt/s", pv_wall,
              "per-vehicle")
-        line(f"grid_variances 1e4 x 50 workers={workers}, CPU", npts / cpu, "pt/CPU-s",
+        line(f"grid_variances 1e4 x 50 jobs={jobs}, CPU", npts / cpu, "pt/CPU-s",
              pv_cpu, "per-vehicle", f"  fallbacks {g.n_fallback}, errors {g.n_error}")
     line("grid_variances vs per-vehicle, 100 configs", float(np.max(np.abs(
         g.weighted[0, :nb] / ref - 1))), "max rel")

@@ -107,7 +107,7 @@ def _cases():
     for i, (v, k, c, a) in enumerate(zip(*_draw(rng, 4))):
         cases.append((f"gradient {i}", lambda v=v, k=k, c=c, a=a: np.concatenate([
             (g := nmv_gradient(v, k=k, c=c, alpha_deg=a)).variance, g.d_variance.ravel()])))
-    lat = LateralVehicle.from_kc()
+    lat = LateralVehicle()  # Maxwell(1e7, 5e5) at 10 deg in every tree
     for v in (30.0, 50.0):
         cases.append((f"lateral {v:g} m/s", lambda v=v: np.array(
             sum(lateral_variances(lat, v).values(), ()))))
@@ -117,7 +117,7 @@ def _cases():
     cases.append(("refused many speed 0", lambda: ayd_ss.nmv_many([0.0, 100.0])))
     cases.append(("refused many k -1", lambda: ayd_ss.nmv_many(100.0, k=-1.0)))
     cases.append(("refused lateral above critical",
-                  lambda: lateral_variances(LateralVehicle.from_kc(anti_yaw=False), 160.0)))
+                  lambda: lateral_variances(LateralVehicle(damper=None), 160.0)))
     return cases
 
 

@@ -58,6 +58,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from .._deprecation import renamed_keywords
 from .._threads import one_blas_thread
 from .._units import MAX_SPEED_MS
 from .._validation import NumericalAccuracyWarning, UnstableSystemError, positive_int
@@ -166,9 +167,10 @@ def _checked(name, x, lo, hi, lo_open, what):
     return x
 
 
+@renamed_keywords(workers="jobs")
 @one_blas_thread  # many small matrices: BLAS threads would only contend
 def batch_variances(speed_ms, k, c, alpha, *, vehicle=None, track="low",
-                    weighting="en12299", workers=1, params=None):
+                    weighting="en12299", jobs=1, params=None):
     """Weighted variances of flat arrays of configurations (no input checks).
 
     Parameters
@@ -180,9 +182,9 @@ def batch_variances(speed_ms, k, c, alpha, *, vehicle=None, track="low",
         vehicle's own.
     track : str, float or spectrum with ``shaping_coefficients``
     weighting : str
-    workers : int
+    jobs : int
         Threads over blocks of ``get_options().chunk`` configurations (numpy releases the
-        GIL in its kernels).
+        GIL in its kernels). ``workers`` is its deprecated former name.
 
     Returns
     -------
@@ -214,7 +216,7 @@ def batch_variances(speed_ms, k, c, alpha, *, vehicle=None, track="low",
             var[sl], ok[sl], stiff[sl] = stack_variances(
                 t, A, Ca, coef[0][sl], coef[1][sl], coef[2][sl], taus, wab, policy)
 
-        run_blocks(run, range(0, N, chunk), workers)
+        run_blocks(run, range(0, N, chunk), jobs)
     # a law the assembly residualises (k/c at or above FAST_RATE) has fewer states there:
     # the batch template does not apply, the robust path (its own assembly) does
     from ..dampers.reduction import FAST_RATE
@@ -252,6 +254,7 @@ def _robust(t, k, c, alpha, speed, spec, weighting):
     return out
 
 
+@renamed_keywords(workers="jobs")
 @one_blas_thread  # many small matrices: BLAS threads would only contend
 def nmv_many(
     speed_kmh,
@@ -263,9 +266,9 @@ def nmv_many(
     vehicle=None,
     track="low",
     index: str = "nmv",
-    workers: int = 1,
+    jobs: int = 1,
     full: bool = False,
-):
+) -> np.ndarray:
     """A ride index of a vehicle for many Maxwell anti-yaw damper configurations.
 
     Array arguments broadcast against each other; every configuration may differ.
@@ -295,14 +298,15 @@ def nmv_many(
     index : str
         ``"nmv"`` (NMV_z); any name of ``ayd_ss.comfort.indices.RIDE_INDICES`` when that
         registry is installed (:func:`index_names`), with the index's own weighting.
-    workers : int
-        Threads (1 = this thread only).
+    jobs : int
+        Threads (1 = this thread only). ``workers`` is its deprecated former name.
     full : bool
-        Deprecated: use :func:`nmv_many_result` for a :class:`BatchResult`.
+        Deprecated: ``True`` returns ``nmv_many_result(...)`` (a :class:`BatchResult`)
+        instead of the array; call :func:`nmv_many_result`.
 
     Returns
     -------
-    ndarray (..., npoints) or BatchResult
+    ndarray (..., npoints)
         Trailing axis: the vehicle's points in description order (C, B1, B2 for the
         default points; :attr:`BatchResult.points` names them). Equal to
         :func:`ayd_ss.nmv` / :class:`~ayd_ss.comfort.model.ComfortModel` configuration by
@@ -334,13 +338,15 @@ def nmv_many(
     """
     if full:
         warnings.warn("nmv_many(full=True) is deprecated: use nmv_many_result(...), which "
-                      "returns a BatchResult", DeprecationWarning, stacklevel=2)
+                      "returns a BatchResult", DeprecationWarning,
+                      stacklevel=4)  # the caller, past the two decorators
         return nmv_many_result(speed_kmh, k, c, alpha_deg, anti_yaw=anti_yaw,
-                               vehicle=vehicle, track=track, index=index, workers=workers)
+                               vehicle=vehicle, track=track, index=index, jobs=jobs)
     return nmv_many_result(speed_kmh, k, c, alpha_deg, anti_yaw=anti_yaw, vehicle=vehicle,
-                           track=track, index=index, workers=workers).values
+                           track=track, index=index, jobs=jobs).values
 
 
+@renamed_keywords(workers="jobs")
 def nmv_many_result(
     speed_kmh,
     k=1e7,
@@ -351,13 +357,13 @@ def nmv_many_result(
     vehicle=None,
     track="low",
     index: str = "nmv",
-    workers: int = 1,
+    jobs: int = 1,
 ) -> BatchResult:
     """:func:`nmv_many` with the weighted RMS and the configurations that fell back.
 
     Parameters
     ----------
-    speed_kmh, k, c, alpha_deg, anti_yaw, vehicle, track, index, workers
+    speed_kmh, k, c, alpha_deg, anti_yaw, vehicle, track, index, jobs
         As :func:`nmv_many`.
 
     Returns
@@ -378,7 +384,7 @@ def nmv_many_result(
     weighting, from_rms = _index(index)
     if weighting not in WEIGHTINGS:  # pragma: no cover - registry consistency
         raise ValueError(f"index {index!r} needs weighting {weighting!r}, not available")
-    workers = positive_int("workers", workers)
+    jobs = positive_int("jobs", jobs)
     sp = _checked("speed_kmh", speed_kmh, 0.0, MAX_SPEED_MS * 3.6 * (1 + 1e-12), True,
                   "finite speeds in (0, 600] km/h")
     kk = _checked("k", k, 0.0, math.inf, True, "finite values > 0 (N/m)")
@@ -398,7 +404,7 @@ def nmv_many_result(
     if ay.any():
         var[ay], fb[ay] = batch_variances(v_ms[ay], kk[ay], cc[ay], np.radians(al[ay]),
                                           vehicle=layout, track=track,
-                                          weighting=weighting, workers=workers)
+                                          weighting=weighting, jobs=jobs)
     if not ay.all():  # no dampers: one vehicle, batched over speeds
         m = _no_damper_model(layout, weighting, get_options())
         var[~ay] = m.variances_batch(v_ms[~ay], track)[0]

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._deprecation import renamed_keywords
 from .._threads import one_blas_thread
 from .._units import speeds_ms
 from .._validation import NumericalAccuracyWarning, one_of, positive_int
@@ -78,9 +79,10 @@ def _one_line(exc: BaseException) -> str:
     return f"error: {text}"
 
 
+@renamed_keywords(workers="jobs")
 @one_blas_thread  # many small matrices: BLAS threads would only contend
 def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
-                   weightings=("en12299",), workers=1) -> GridVariances:
+                   weightings=("en12299",), jobs=1) -> GridVariances:
     """Variances of many Maxwell damper configurations of one vehicle at many speeds.
 
     The design-grid kernel of :mod:`ayd_ss.studies.sweep`: configuration ``i`` (``k[i]``,
@@ -112,8 +114,9 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
     weightings : sequence of str
         Names of :data:`ayd_ss.weighting.filters.WEIGHTINGS` (e.g. ``"en12299"`` for
         NMV_z, ``"sperling"`` for W_z: ``RIDE_INDICES[name].weighting``).
-    workers : int
+    jobs : int
         Threads over blocks of vehicles (numpy releases the GIL in its kernels).
+        ``workers`` is its deprecated former name.
 
     Returns
     -------
@@ -157,7 +160,7 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
         raise ValueError(f"weightings={weightings!r} is not allowed: expected a non-empty "
                          "sequence of weighting names, e.g. ('en12299',)")
     weightings = tuple(one_of("weightings", w, WEIGHTINGS) for w in weightings)
-    workers = positive_int("workers", workers)
+    jobs = positive_int("jobs", jobs)
     spec = as_spectrum(track)
     nv, ns, npt, nwt = len(k), len(sp), len(t.points), len(weightings)
     weighted = np.full((nwt, nv, ns, npt), np.nan)
@@ -182,7 +185,7 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
                 weighted[:, sl], unweighted[sl], ok[sl], stiff[sl] = grid_block(
                     t, A, Ca, sp, g, a1, a2, terms, parts, policy)
 
-        run_blocks(run, range(0, nv, size), workers)
+        run_blocks(run, range(0, nv, size), jobs)
     # the assembly residualises k/c >= FAST_RATE (fewer states): not the template's matrix
     residualised = k / c >= FAST_RATE
     ok[residualised] = False

@@ -36,6 +36,7 @@ import numpy as np
 from scipy.linalg import solve_continuous_lyapunov
 
 from .._validation import check_stable, one_of, positive
+from ..comfort.plant import REFERENCE_POINTS, PointMap
 from ..comfort.robust import WeightedChain
 from ..excitation.delays import PadeSettings
 from ..excitation.track import TrackSpectrum
@@ -100,8 +101,9 @@ def lateral_variances(vehicle: LateralVehicle, speed: float,
 
     Returns
     -------
-    dict
-        ``{point: (var_weighted, var_unweighted)}`` in (m/s^2)^2, weighting Wd.
+    PointMap
+        ``{point: (var_weighted, var_unweighted)}`` in (m/s^2)^2, weighting Wd, keyed
+        ``C``, ``B1``, ``B2`` (``"center"``, ``"front"``, ``"rear"`` also find them).
 
     Raises
     ------
@@ -113,19 +115,18 @@ def lateral_variances(vehicle: LateralVehicle, speed: float,
     spec = lateral_spectrum(track)
     check_stable(vehicle.matrices(speed)[0], f"the lateral model at {speed * 3.6:g} km/h")
     taus = vehicle.params.delays(speed)
-    out = {}
     if method == "exact":
         ch = _chain(vehicle, speed, spec)
-        for p, name in enumerate(POINTS):
-            out[name] = (ch.weighted(p), ch.unweighted(p))
-        return out
-    if method == "pade":
-        return _pade_variances(vehicle, speed, spec, pade or PadeSettings())
-    return _frequency_variances(vehicle, speed, spec, taus)
+        out = {name: (ch.weighted(p), ch.unweighted(p)) for p, name in enumerate(POINTS)}
+    elif method == "pade":
+        out = _pade_variances(vehicle, speed, spec, pade or PadeSettings())
+    else:
+        out = _frequency_variances(vehicle, speed, spec, taus)
+    return PointMap(out)
 
 
 def _pade_variances(vehicle, speed, spec, pade):
-    sys = vehicle.track_system(speed, pade)
+    sys = vehicle._track_system(speed, pade)
     At, Bt, Ct = (np.asarray(m) for m in (sys.A, sys.B, sys.C))
     Af, Bf, Cf, _ = spec.shaping_matrices(speed)
     Aw, Bw, Cw, _ = wd_matrices()
@@ -221,6 +222,7 @@ def lateral_comfort(
     k, c, alpha_deg, anti_yaw
         Maxwell anti-yaw dampers (as in :func:`ayd_ss.nmv`).
     point : {"C", "B1", "B2"}
+        Or its alias ``"center"``, ``"front"``, ``"rear"`` (the result names the point).
     track : str, float or TrackSpectrum
         Lateral alignment spectrum (:func:`lateral_spectrum`).
     vertical_track : str or float
@@ -242,10 +244,10 @@ def lateral_comfort(
     """
     from ..comfort.model import nmv
 
-    point = one_of("point", point, POINTS)
+    point = one_of("point", REFERENCE_POINTS.get(point, point) if isinstance(point, str)
+                   else point, POINTS)
     v = positive("speed_kmh", speed_kmh, "km/h") / 3.6
-    veh = LateralVehicle.from_kc(k=k, c=c, alpha_deg=alpha_deg, anti_yaw=anti_yaw,
-                                 params=params)
+    veh = LateralVehicle.from_paper(k, c, alpha_deg, anti_yaw=anti_yaw, params=params)
     vw, vu = lateral_variances(veh, v, track, method=method)[point]
     res = nmv(speed_kmh, k=k, c=c, alpha_deg=alpha_deg, anti_yaw=anti_yaw,
               track=vertical_track)

@@ -26,8 +26,9 @@ from functools import cached_property
 
 import numpy as np
 
+from .._deprecation import warn_renamed
 from .._lazy import control as ct
-from .._units import mounting_angle_deg
+from .._units import kmh_to_ms, mounting_angle_deg
 from .._validation import positive
 from ..dampers import DamperModel, KelvinVoigt, Maxwell
 from ..dampers._base import law_matrices
@@ -35,7 +36,7 @@ from ..dampers.passivity import warn_if_not_passive
 from ..excitation.delays import PadeSettings, wheelset_delay_matrices
 from ..model.assembly import assemble
 from ..model.elements import Coordinate, Element, OutputPoint, VehicleDescription
-from ..model.vehicle import _DEFAULT  # "no damper given": the vertical model's Maxwell damper
+from ..model.vehicle import _DEFAULT, paper_damper  # the vertical model's damper defaults
 from .parameters import LateralParameters
 
 __all__ = ["LateralVehicle", "lateral_description", "lateral_system", "COORDINATES",
@@ -162,14 +163,26 @@ class LateralVehicle:
     alpha : float
         The mounting angle in radians (read-only, from ``alpha_deg``).
 
+    Notes
+    -----
+    The conventions of :class:`~ayd_ss.model.vehicle.Vehicle`: the constructors
+    :meth:`from_paper` (Maxwell ``k``, ``c`` at ``alpha_deg``, or any ``damper``) and
+    :meth:`from_file`; the mounting angle in degrees; outputs and results keyed by the
+    point names ``C``, ``B1``, ``B2`` (``center``, ``front``, ``rear`` are accepted where a
+    point is looked up). The user-facing methods :meth:`system`, :meth:`track_system` and
+    :meth:`eigenvalues` take the running speed as ``speed_kmh`` (km/h, in (0, 600]), as
+    the top-level functions do; :meth:`matrices` is the numpy kernel, in SI (m/s).
+
     Examples
     --------
     >>> from ayd_ss.lateral import LateralVehicle
-    >>> sys = LateralVehicle().system(200 / 3.6)
+    >>> sys = LateralVehicle().system(speed_kmh=200.0)
     >>> sys.nstates, sys.input_labels[0], sys.output_labels[:3]
     (32, 'yt_w1', ['ay_C', 'ay_B1', 'ay_B2'])
-    >>> LateralVehicle(damper=None, alpha_deg=0.0).system(200 / 3.6).nstates
+    >>> LateralVehicle(damper=None, alpha_deg=0.0).system(speed_kmh=200.0).nstates
     28
+    >>> LateralVehicle.from_paper(1e7, 5e5, 10.0).system(speed_kmh=200.0).nstates
+    32
     """
 
     params: LateralParameters = field(default_factory=LateralParameters)
@@ -205,13 +218,69 @@ class LateralVehicle:
         return math.radians(self.alpha_deg)
 
     @classmethod
+    def from_paper(
+        cls,
+        k: float | None = None,
+        c: float | None = None,
+        alpha_deg: float = 10.0,
+        *,
+        anti_yaw: bool = True,
+        params: LateralParameters | None = None,
+        damper: DamperModel | ct.StateSpace | None = None,
+    ) -> LateralVehicle:
+        """The coach with its anti-yaw dampers (user units: degrees), as
+        :meth:`Vehicle.from_paper <ayd_ss.model.vehicle.Vehicle.from_paper>`.
+
+        Parameters
+        ----------
+        k, c : float
+            Maxwell stiffness (N/m, default 1e7) and damping (N s/m, default 5e5) of each
+            anti-yaw damper.
+        alpha_deg : float
+            Mounting angle, degrees, in ``[0, 90]``.
+        anti_yaw : bool
+            ``False`` leaves the dampers out (``k`` and ``c`` are then ignored, but
+            still checked).
+        params : LateralParameters, optional
+        damper : DamperModel or control.StateSpace, optional
+            Any damper law instead of the Maxwell ``k``, ``c`` (not together with them).
+
+        Examples
+        --------
+        >>> from ayd_ss.lateral import LateralVehicle
+        >>> LateralVehicle.from_paper(anti_yaw=False).damper is None
+        True
+        """
+        return cls(params, paper_damper(k, c, damper, anti_yaw), alpha_deg=alpha_deg)
+
+    @classmethod
     def from_kc(cls, *, k: float = 1e7, c: float = 5e5, alpha_deg: float = 10.0,
                 anti_yaw: bool = True, params: LateralParameters | None = None
                 ) -> LateralVehicle:
-        """The coach with Maxwell anti-yaw dampers ``k`` (N/m), ``c`` (N s/m) at
-        ``alpha_deg`` degrees (``anti_yaw=False``: without them)."""
-        damper = Maxwell(k=k, c=c) if anti_yaw else None
-        return cls(params, damper, alpha_deg=alpha_deg)
+        """Deprecated: :meth:`from_paper` (the same keywords)."""
+        from .._validation import warn_deprecated
+
+        warn_deprecated("LateralVehicle.from_kc", "use LateralVehicle.from_paper (the same "
+                        "keywords)")
+        return cls.from_paper(k, c, alpha_deg, anti_yaw=anti_yaw, params=params)
+
+    @classmethod
+    def from_file(cls, path) -> LateralVehicle:
+        """The lateral model of a vehicle file: its ``[lateral]`` table
+        (:func:`~ayd_ss.io.vehicle_file.load_lateral`) with the file's anti-yaw damper
+        and mounting angle (:func:`ayd_ss.load_vehicle`).
+
+        Examples
+        --------
+        >>> from ayd_ss.lateral import LateralVehicle
+        >>> lv = LateralVehicle.from_file("reference")
+        >>> lv.params.conicity, lv.alpha_deg
+        (0.15, 10.0)
+        """
+        from ..io.vehicle_file import load_lateral, load_vehicle
+
+        vehicle = load_vehicle(path)
+        return cls(load_lateral(path), vehicle.damper, alpha_deg=vehicle.alpha_deg)
 
     @cached_property
     def description(self) -> VehicleDescription:
@@ -245,7 +314,8 @@ class LateralVehicle:
         return A, B, Cq / masses[:, None], m
 
     def matrices(self, speed: float):
-        """``(A, B, C, D)`` at ``speed`` (m/s); see :meth:`system` for the signals."""
+        """``(A, B, C, D)`` at ``speed`` (m/s: the numpy kernel, in SI); see :meth:`system`
+        for the signals."""
         v = positive("speed", speed, "m/s")
         A0, B, Cv, m = self._base
         n = len(COORDINATES)
@@ -265,32 +335,83 @@ class LateralVehicle:
     def state_names(self) -> list[str]:
         return list(self._base[3].states)
 
-    def system(self, speed: float) -> ct.StateSpace:
-        """The lateral model at ``speed`` (m/s) as a named StateSpace.
+    @staticmethod
+    def _speed(method: str, speed, speed_kmh) -> float:
+        """The speed in m/s from ``speed_kmh`` (km/h, checked once) or the deprecated
+        ``speed`` (m/s, checked as before)."""
+        if speed is None:
+            if speed_kmh is None:
+                raise TypeError(f"LateralVehicle.{method}() missing the running speed: "
+                                "expected speed_kmh=... (km/h)")
+            return kmh_to_ms(speed_kmh)
+        if speed_kmh is not None:
+            raise ValueError(f"speed={speed!r} is not allowed together with speed_kmh: "
+                             "expected speed_kmh (km/h) only")
+        # stacklevel 4: past this function and the method, at the method's caller
+        warn_renamed(f"LateralVehicle.{method}", "speed", "speed_kmh",
+                     note="(km/h instead of m/s)", stacklevel=4)
+        return positive("speed", speed, "m/s")
 
-        States: ``q``, ``q_dot``, then the anti-yaw dampers' internal states. Inputs
-        ``yt_w1..yt_w4``: lateral alignment under each wheelset (m). Outputs
-        ``ay_C, ay_B1, ay_B2`` (carbody lateral acceleration, m/s^2) and ``y_C, y_B1, y_B2``
-        (lateral displacement, m).
+    def system(self, speed: float | None = None, *,
+               speed_kmh: float | None = None) -> ct.StateSpace:
+        """The lateral model at ``speed_kmh`` as a named StateSpace.
+
+        Parameters
+        ----------
+        speed_kmh : float
+            Running speed, km/h, in (0, 600].
+        speed : float, optional
+            Deprecated: the speed in m/s (the former positional argument); use
+            ``speed_kmh``.
+
+        Returns
+        -------
+        control.StateSpace
+            States: ``q``, ``q_dot``, then the anti-yaw dampers' internal states. Inputs
+            ``yt_w1..yt_w4``: lateral alignment under each wheelset (m). Outputs
+            ``ay_C, ay_B1, ay_B2`` (carbody lateral acceleration, m/s^2) and
+            ``y_C, y_B1, y_B2`` (lateral displacement, m).
         """
-        A, B, C, D = self.matrices(speed)
+        A, B, C, D = self.matrices(self._speed("system", speed, speed_kmh))
         return ct.ss(A, B, C, D, inputs=[f"yt_{w}" for w in WHEELSETS],
                      outputs=[f"ay_{p}" for p in POINTS] + [f"y_{p}" for p in POINTS],
                      states=self.state_names, name="lateral")
 
-    def eigenvalues(self, speed: float) -> np.ndarray:
-        """Eigenvalues of ``A(V)`` at ``speed`` (m/s), rad/s."""
+    def eigenvalues(self, speed: float | None = None, *,
+                    speed_kmh: float | None = None) -> np.ndarray:
+        """Eigenvalues of ``A(V)`` at ``speed_kmh`` (km/h, in (0, 600]), rad/s.
+
+        ``speed`` (m/s) is the deprecated former argument.
+        """
+        return self._eigenvalues(self._speed("eigenvalues", speed, speed_kmh))
+
+    def _eigenvalues(self, speed: float) -> np.ndarray:
+        """:meth:`eigenvalues` at ``speed`` (m/s, unchecked: a critical-speed search may
+        scan above the operating range)."""
         return np.linalg.eigvals(self.matrices(speed)[0])
 
-    def track_system(self, speed: float, pade: PadeSettings | None = None) -> ct.StateSpace:
+    def track_system(self, speed: float | None = None, pade: PadeSettings | None = None, *,
+                     speed_kmh: float | None = None) -> ct.StateSpace:
         """The model driven by the alignment ``eta`` under wheelset 1 through the wheelset
         delays of :mod:`ayd_ss.excitation.delays` (Padé cascades).
+
+        Parameters
+        ----------
+        speed_kmh : float
+            Running speed, km/h, in (0, 600].
+        pade : PadeSettings, optional
+        speed : float, optional
+            Deprecated: the speed in m/s; use ``speed_kmh``.
 
         Returns
         -------
         control.StateSpace
             Inputs ``eta, eta_dot`` (m, m/s); outputs as :meth:`system`.
         """
+        return self._track_system(self._speed("track_system", speed, speed_kmh), pade)
+
+    def _track_system(self, speed: float, pade: PadeSettings | None) -> ct.StateSpace:
+        """:meth:`track_system` at ``speed`` (m/s, unchecked)."""
         A, B, C, D = self.matrices(speed)
         Ad, Bd, Cd, Dd = wheelset_delay_matrices(self.params.delays(speed),
                                                  pade or PadeSettings())
@@ -314,7 +435,7 @@ def lateral_system(speed_kmh: float, *, k: float = 1e7, c: float = 5e5, alpha_de
     Parameters
     ----------
     speed_kmh : float
-        Running speed, km/h, > 0.
+        Running speed, km/h, in (0, 600].
     k, c : float
         Anti-yaw damper stiffness (N/m) and damping (N s/m).
     alpha_deg : float
@@ -334,6 +455,5 @@ def lateral_system(speed_kmh: float, *, k: float = 1e7, c: float = 5e5, alpha_de
     >>> lateral_system(160.0, anti_yaw=False).nstates
     28
     """
-    v = positive("speed_kmh", speed_kmh, "km/h") / 3.6
-    return LateralVehicle.from_kc(k=k, c=c, alpha_deg=alpha_deg, anti_yaw=anti_yaw,
-                                  params=params).system(v)
+    return LateralVehicle.from_paper(k, c, alpha_deg, anti_yaw=anti_yaw,
+                                     params=params).system(speed_kmh=speed_kmh)

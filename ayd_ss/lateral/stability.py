@@ -57,7 +57,7 @@ def least_damped(lam: np.ndarray) -> int:
 
 
 def _growth(veh: LateralVehicle, v: float) -> float:
-    lam = veh.eigenvalues(v)
+    lam = veh._eigenvalues(v)
     if not np.all(np.isfinite(lam)):
         raise ConvergenceError(f"non-finite eigenvalues of the lateral model at {v * 3.6:g} km/h")
     return float(np.max(lam.real))
@@ -228,8 +228,8 @@ def critical_speed(
     >>> 100 < res.critical_speed_kmh < 300
     True
     """
-    veh = vehicle if vehicle is not None else LateralVehicle.from_kc(
-        k=k, c=c, alpha_deg=alpha_deg, anti_yaw=anti_yaw, params=params)
+    veh = vehicle if vehicle is not None else LateralVehicle.from_paper(
+        k, c, alpha_deg, anti_yaw=anti_yaw, params=params)
     vmax = _scan_speed("max_speed_kmh", max_speed_kmh)
     vmin = _scan_speed("min_speed_kmh", min_speed_kmh)
     step = _scan_speed("step_kmh", step_kmh)
@@ -292,7 +292,7 @@ def eigen_sweep(vehicle: LateralVehicle | None = None, speeds_kmh=None, **kwargs
     Parameters
     ----------
     vehicle : LateralVehicle, optional
-        Default: ``LateralVehicle.from_kc(**kwargs)``.
+        Default: ``LateralVehicle.from_paper(**kwargs)``.
     speeds_kmh : array_like, optional
         Speeds (km/h), each in (0, 600]; default 10 to 500 km/h in 10 km/h steps.
 
@@ -310,11 +310,11 @@ def eigen_sweep(vehicle: LateralVehicle | None = None, speeds_kmh=None, **kwargs
     """
     import xarray as xr
 
-    veh = vehicle if vehicle is not None else LateralVehicle.from_kc(**kwargs)
+    veh = vehicle if vehicle is not None else LateralVehicle.from_paper(**kwargs)
     sp = np.arange(10.0, 501.0, 10.0) if speeds_kmh is None else np.asarray(speeds_kmh, float)
     rows = []
     for s in speeds_kmh_to_ms(sp, "speeds_kmh"):
-        lam = veh.eigenvalues(s)
+        lam = veh._eigenvalues(s)
         rows.append(lam[np.argsort(-lam.real, kind="stable")])
     return xr.DataArray(np.array(rows), dims=("speed_kmh", "mode"),
                         coords={"speed_kmh": sp}, name="eigenvalue",

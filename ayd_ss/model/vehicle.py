@@ -186,19 +186,8 @@ class Vehicle:
         18
         """
         alpha_deg = in_range("alpha_deg", alpha_deg, 0.0, 90.0, "deg")
-        if damper is not None:
-            if k is not None or c is not None:
-                raise ValueError(f"damper={damper!r} is not allowed together with k/c: "
-                                 "expected either a damper law or the Maxwell k and c")
-            if not anti_yaw:
-                raise ValueError(f"damper={damper!r} is not allowed with anti_yaw=False: "
-                                 "expected one of them")
-        else:
-            k = nonnegative("k", 1e7 if k is None else k, "N/m")
-            c = nonnegative("c", 5e5 if c is None else c, "N s/m")
-            damper = Maxwell(k=k, c=c) if anti_yaw else None
-        return cls(params or _table2(), damper, alpha_deg=alpha_deg, carbody=carbody,
-                   points=points)
+        return cls(params or _table2(), paper_damper(k, c, damper, anti_yaw),
+                   alpha_deg=alpha_deg, carbody=carbody, points=points)
 
     @classmethod
     def from_file(cls, path) -> Vehicle:
@@ -321,6 +310,25 @@ class Vehicle:
             ("outputs", ", ".join(m.outputs)),
         ]
         return f"<b>Vehicle</b>{html_table(None, rows, row_headers=True)}"
+
+
+def paper_damper(k: float | None, c: float | None, damper, anti_yaw: bool):
+    """The anti-yaw damper of ``from_paper(k, c, damper=..., anti_yaw=...)``: Maxwell
+    ``(k, c)`` (defaults 1e7 N/m, 5e5 N s/m), the given law, or None (``anti_yaw=False``).
+
+    Shared by :meth:`Vehicle.from_paper` and the lateral model's ``from_paper``.
+    """
+    if damper is not None:
+        if k is not None or c is not None:
+            raise ValueError(f"damper={damper!r} is not allowed together with k/c: "
+                             "expected either a damper law or the Maxwell k and c")
+        if not anti_yaw:
+            raise ValueError(f"damper={damper!r} is not allowed with anti_yaw=False: "
+                             "expected one of them")
+        return damper
+    k = nonnegative("k", 1e7 if k is None else k, "N/m")
+    c = nonnegative("c", 5e5 if c is None else c, "N s/m")
+    return Maxwell(k=k, c=c) if anti_yaw else None
 
 
 def _fmt(value) -> str:

@@ -126,7 +126,7 @@ def design_map(
     nz = np.empty_like(vc)
     for i, k in enumerate(k_arr):
         for j, c in enumerate(c_arr):
-            veh = LateralVehicle.from_kc(k=k, c=c, alpha_deg=alpha_deg, params=p)
+            veh = LateralVehicle.from_paper(k, c, alpha_deg, params=p)
             res = critical_speed(veh, max_speed_kmh=max_speed_kmh, step_kmh=step_kmh)
             if res.unstable_at_min_speed:
                 vc[i, j] = 0.0

@@ -105,7 +105,7 @@ def test_broadcasting_and_threads():
     assert np.max(np.abs(out[1, 2] / _ref(300.0, 5e7, 5e5, 10.0) - 1)) < 1e-9
     v2, k2, c2, a2 = _draw(2500, 3)
     one = nmv_many(v2, k2, c2, a2)
-    two = nmv_many(v2, k2, c2, a2, workers=2)
+    two = nmv_many(v2, k2, c2, a2, jobs=2)
     assert np.array_equal(one, two)
 
 

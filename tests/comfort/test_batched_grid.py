@@ -86,7 +86,7 @@ def test_speed_sharing_matches_one_speed_per_configuration():
     per configuration and speed): the same numbers."""
     k, c, a = _draw(40, 4)
     speeds = np.linspace(12.0, 95.0, 7)
-    g = grid_variances(None, speeds, k, c, a, workers=2)
+    g = grid_variances(None, speeds, k, c, a, jobs=2)
     kk, ss = np.meshgrid(np.arange(40), speeds, indexing="ij")
     i = kk.ravel()
     v, _ = batched.batch_variances(ss.ravel(), k[i], c[i], a[i])

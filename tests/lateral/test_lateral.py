@@ -23,7 +23,7 @@ SMALL = 1e-2  # inertia scale for the kinematic (massless) limits
 
 
 def _kinematic_frequency(veh: LateralVehicle, speed: float, fmax: float) -> np.ndarray:
-    lam = veh.eigenvalues(speed)
+    lam = veh.eigenvalues(speed_kmh=3.6 * speed)
     osc = lam[(lam.imag > 1e-9) & (np.abs(lam) < 2 * math.pi * fmax)]
     return osc.imag / (2 * math.pi)
 
@@ -92,19 +92,19 @@ def test_anti_yaw_dampers_raise_critical_speed_of_shipped_coach():
 def test_angle_acts_through_cos_alpha():
     # Maxwell Z(s) is linear in (k, c): a damper at alpha equals one with k cos^2, c cos^2
     # at alpha = 0 (elongation and force both carry cos alpha)
-    v = 250 / 3.6
+    kmh = 250.0
     lam1 = np.sort_complex(LateralVehicle(BASE, Maxwell(2e7, 4e5), alpha_deg=30.0)
-                           .eigenvalues(v))
+                           .eigenvalues(speed_kmh=kmh))
     ca2 = math.cos(math.radians(30.0)) ** 2
     lam2 = np.sort_complex(LateralVehicle(BASE, Maxwell(2e7 * ca2, 4e5 * ca2), alpha_deg=0.0)
-                           .eigenvalues(v))
+                           .eigenvalues(speed_kmh=kmh))
     np.testing.assert_allclose(lam1, lam2, rtol=1e-9, atol=1e-9)
 
 
 def test_vertical_damper_does_nothing_laterally():
-    v = 200 / 3.6
-    lam0 = np.sort_complex(LateralVehicle(BASE, None, alpha_deg=0.0).eigenvalues(v))
-    lam90 = LateralVehicle(BASE, Maxwell(2e7, 4e5), alpha_deg=90.0).eigenvalues(v)
+    kmh = 200.0
+    lam0 = np.sort_complex(LateralVehicle(BASE, None, alpha_deg=0.0).eigenvalues(speed_kmh=kmh))
+    lam90 = LateralVehicle(BASE, Maxwell(2e7, 4e5), alpha_deg=90.0).eigenvalues(speed_kmh=kmh)
     lam90 = np.sort_complex(lam90[np.abs(lam90 + 2e7 / 4e5) > 1e-6])  # drop the law's pole
     np.testing.assert_allclose(lam0, lam90, rtol=1e-9, atol=1e-9)
 
@@ -112,12 +112,16 @@ def test_vertical_damper_does_nothing_laterally():
 def test_critical_speed_is_a_root():
     res = critical_speed(anti_yaw=False)
     veh = LateralVehicle(BASE, None, alpha_deg=0.0)
-    vc = res.critical_speed_kmh / 3.6
-    assert abs(np.max(veh.eigenvalues(vc).real)) < 1e-6
-    assert np.max(veh.eigenvalues(vc - 0.05).real) < 0 < np.max(veh.eigenvalues(vc + 0.05).real)
+    vc = res.critical_speed_kmh
+
+    def growth(kmh):
+        return np.max(veh.eigenvalues(speed_kmh=kmh).real)
+
+    assert abs(growth(vc)) < 1e-6
+    assert growth(vc - 0.18) < 0 < growth(vc + 0.18)  # +-0.05 m/s
     # and it is the lowest: stable on a fine grid below it
-    for v in np.linspace(1.0, vc - 0.05, 200):
-        assert np.max(veh.eigenvalues(v).real) < 0
+    for kmh in np.linspace(3.6, vc - 0.18, 200):
+        assert growth(kmh) < 0
     assert res.hunting_frequency_hz > 0
     assert max(a for a, _ in res.mode.values()) >= 1.0 - 1e-12
 
@@ -133,7 +137,7 @@ def test_time_simulation_grows_at_the_eigenvalue_rate(speed_kmh):
     veh = LateralVehicle(BASE, None, alpha_deg=0.0)
     V = speed_kmh / 3.6
     A = veh.matrices(V)[0]
-    lam = veh.eigenvalues(V)
+    lam = veh.eigenvalues(speed_kmh=speed_kmh)
     i = int(np.argmax(lam.real))
     rate, freq = lam[i].real, abs(lam[i].imag) / (2 * math.pi)
     # start on the real part of the least-damped mode (it excites only that pair), then
@@ -156,7 +160,7 @@ def test_time_simulation_grows_at_the_eigenvalue_rate(speed_kmh):
 def test_uniform_alignment_shift_moves_the_vehicle_rigidly():
     # creep forces depend on y - y_t and velocities only: a constant lateral shift of the
     # track is followed exactly in steady state (DC gain 1 to every carbody point)
-    sys = LateralVehicle().track_system(200 / 3.6)
+    sys = LateralVehicle().track_system(speed_kmh=200.0)
     A, B, C, D = (np.asarray(m) for m in (sys.A, sys.B, sys.C, sys.D))
     g = D[:, 0] - C @ np.linalg.solve(A, B[:, 0])
     out = list(sys.output_labels)
@@ -177,7 +181,7 @@ def test_gravitational_stiffness_value():
     V = 2.0
     expected = np.roots([1.0, q.k_gravity * V / (2 * q.f22), V**2 * q.conicity / (q.r0 * q.l0)])
     expected = expected[expected.imag > 0][0]
-    lam = LateralVehicle(q, None, alpha_deg=0.0).eigenvalues(V)
+    lam = LateralVehicle(q, None, alpha_deg=0.0).eigenvalues(speed_kmh=3.6 * V)
     got = lam[np.argmin(np.abs(lam - expected))]
     assert abs(got - expected) < 1e-3 * abs(expected)
     assert expected.real < 0
@@ -218,11 +222,12 @@ def test_any_damper_law_and_bad_law():
 
     from ayd_ss.dampers import Zener
 
-    v = 250 / 3.6
+    kmh = 250.0
     # a Zener with zero parallel spring is the Maxwell element
     zener = LateralVehicle(BASE, Zener(k0=0.0, k=2e7, c=4e5), alpha_deg=6.0)
-    a = np.sort_complex(zener.eigenvalues(v))
-    b = np.sort_complex(LateralVehicle(BASE, Maxwell(2e7, 4e5), alpha_deg=6.0).eigenvalues(v))
+    a = np.sort_complex(zener.eigenvalues(speed_kmh=kmh))
+    maxwell = LateralVehicle(BASE, Maxwell(2e7, 4e5), alpha_deg=6.0)
+    b = np.sort_complex(maxwell.eigenvalues(speed_kmh=kmh))
     np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9)
     bad = ct.ss([[1.0]], [[1.0, 0.0]], [[1.0]], [[0.0, 0.0]], inputs=["delta", "delta_dot"],
                 outputs=["F"])
@@ -250,7 +255,7 @@ def test_angle_in_degrees_and_deprecated_radians_give_identical_matrices():
     with pytest.raises(AttributeError):
         new.alpha = 0.1
     assert LateralVehicle().alpha_deg == 10.0
-    assert LateralVehicle.from_kc(alpha_deg=12.5).alpha_deg == 12.5
+    assert LateralVehicle.from_paper(alpha_deg=12.5).alpha_deg == 12.5
 
 
 def test_bad_angle_is_a_one_line_error():

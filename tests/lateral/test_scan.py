@@ -14,7 +14,7 @@ CONICITY, K, C = 0.3, 1e9, 2.9251e6  # a carbody-yaw window of about 0.6 km/h ne
 
 @pytest.fixture(scope="module")
 def window_vehicle():
-    return LateralVehicle.from_kc(k=K, c=C, params=LateralParameters(conicity=CONICITY))
+    return LateralVehicle.from_paper(K, C, params=LateralParameters(conicity=CONICITY))
 
 
 def _growth(veh, kmh):
