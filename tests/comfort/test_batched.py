@@ -127,7 +127,7 @@ def test_no_fallback_on_the_agreement_set():
 @pytest.mark.parametrize("kw, name", [
     ({"speed_kmh": 0.0}, "speed_kmh"), ({"speed_kmh": 700.0}, "speed_kmh"),
     ({"k": -1.0}, "k"), ({"c": np.nan}, "c"), ({"alpha_deg": 95.0}, "alpha_deg"),
-    ({"anti_yaw": 1}, "anti_yaw"), ({"workers": 0}, "workers"),
+    ({"anti_yaw": 1}, "anti_yaw"), ({"jobs": 0}, "jobs"),
     ({"vehicle": {"mc": 1.0}}, "vehicle"),
 ])
 def test_bad_input(kw, name):

@@ -113,7 +113,7 @@ def test_an_unstable_vehicle_is_an_error_status_not_a_number():
 @pytest.mark.parametrize("kw, name", [
     ({"c": [5e5, 1e5]}, "c"), ({"alpha": [[0.1]]}, "alpha"),
     ({"speed_ms": [[50.0]]}, "speed_ms"), ({"weightings": ("nope",)}, "weightings"),
-    ({"weightings": "en12299"}, "weightings"), ({"workers": 0}, "workers"),
+    ({"weightings": "en12299"}, "weightings"), ({"jobs": 0}, "jobs"),
     ({"vehicle": 3.0}, "vehicle"),
 ])
 def test_bad_input(kw, name):
