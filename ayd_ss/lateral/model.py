@@ -233,17 +233,11 @@ class LateralVehicle:
 
         Parameters
         ----------
-        k, c : float
-            Maxwell stiffness (N/m, default 1e7) and damping (N s/m, default 5e5) of each
-            anti-yaw damper.
-        alpha_deg : float
-            Mounting angle, degrees, in ``[0, 90]``.
-        anti_yaw : bool
-            ``False`` leaves the dampers out (``k`` and ``c`` are then ignored, but
-            still checked).
+        k, c, alpha_deg, anti_yaw, damper
+            As for :meth:`Vehicle.from_paper <ayd_ss.model.vehicle.Vehicle.from_paper>`:
+            Maxwell ``k`` (N/m, default 1e7) and ``c`` (N s/m, default 5e5), the angle
+            in degrees, ``anti_yaw=False`` for none, or any damper law instead of ``k, c``.
         params : LateralParameters, optional
-        damper : DamperModel or control.StateSpace, optional
-            Any damper law instead of the Maxwell ``k``, ``c`` (not together with them).
 
         Examples
         --------
