@@ -86,7 +86,7 @@ def test_speed_sharing_matches_one_speed_per_configuration():
     per configuration and speed): the same numbers."""
     k, c, a = _draw(40, 4)
     speeds = np.linspace(12.0, 95.0, 7)
-    g = grid_variances(None, speeds, k, c, a, workers=2)
+    g = grid_variances(None, speeds, k, c, a, jobs=2)
     kk, ss = np.meshgrid(np.arange(40), speeds, indexing="ij")
     i = kk.ravel()
     v, _ = batched.batch_variances(ss.ravel(), k[i], c[i], a[i])
@@ -113,7 +113,7 @@ def test_an_unstable_vehicle_is_an_error_status_not_a_number():
 @pytest.mark.parametrize("kw, name", [
     ({"c": [5e5, 1e5]}, "c"), ({"alpha": [[0.1]]}, "alpha"),
     ({"speed_ms": [[50.0]]}, "speed_ms"), ({"weightings": ("nope",)}, "weightings"),
-    ({"weightings": "en12299"}, "weightings"), ({"workers": 0}, "workers"),
+    ({"weightings": "en12299"}, "weightings"), ({"jobs": 0}, "jobs"),
     ({"vehicle": 3.0}, "vehicle"),
 ])
 def test_bad_input(kw, name):
