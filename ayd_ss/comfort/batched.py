@@ -24,7 +24,7 @@ description or a python-control object per configuration:
    callable ``describe(law, alpha) -> VehicleDescription`` for any other layout, e.g.
    three bogies), so the template cannot drift from the per-configuration assembly:
    :func:`maxwell_batch` compares the two before returning a template, and a test holds
-   :meth:`MaxwellBatch.matrices` equal to ``Vehicle(...).matrices`` to 1e-12. **A
+   :meth:`PlantFamily.matrices` equal to ``Vehicle(...).matrices`` to 1e-12. **A
    Vehicle's own anti-yaw damper and angle are replaced** by each configuration's
    Maxwell ``(k, c, alpha)``.
 2. **Stacked eigendecompositions** (``np.linalg.eig`` on an ``(N, n, n)`` stack), per
@@ -74,19 +74,22 @@ from .closed_form import (
     warn_accuracy,
 )
 from .grid import GridVariances, grid_variances
-from .kernel import delayed_variances, modal_stack, speed_parts, stack_eig
+from .kernel import delayed_variances, speed_parts, stack_modal
 from .model import ComfortModel, _wab_modal, as_spectrum, nmv_from_rms
 from .prepared import BATCH_INSTEAD, refuse_nonlinear
 from .template import (
     DescribedLayout,
-    MaxwellBatch,
+    PlantFamily,
+    PlantStack,
     VehicleLayout,
     as_layout,
     maxwell_batch,
+    plant_family,
     reduced_batch,
 )
 
-__all__ = ["MaxwellBatch", "maxwell_batch", "reduced_batch", "BatchResult", "nmv_many",
+__all__ = ["PlantFamily", "PlantStack", "plant_family", "maxwell_batch", "reduced_batch",
+           "BatchResult", "nmv_many",
            "nmv_many_result",
            "batch_variances", "index_names", "VehicleLayout", "DescribedLayout", "as_layout",
            "GridVariances", "grid_variances"]
@@ -96,6 +99,10 @@ _MOVED_TO_OPTIONS = {"COND_LIMIT": "cond_limit", "TRACK_POLE_SEP": "track_pole_s
 
 
 def __getattr__(name: str):
+    if name == "MaxwellBatch":  # the former name of the plant family
+        warnings.warn("ayd_ss.comfort.batched.MaxwellBatch is deprecated: use PlantFamily",
+                      DeprecationWarning, stacklevel=2)
+        return PlantFamily
     # the former module constants: now fields of ayd_ss.options.Policy
     if name in _MOVED_TO_OPTIONS:
         field = _MOVED_TO_OPTIONS[name]
@@ -223,16 +230,11 @@ def batch_variances(speed_ms, k, c, alpha, *, vehicle=None, track="low",
 
         def run(lo):
             sl = slice(lo, min(lo + chunk, N))
-            A, Ca = t.matrices(k[sl], c[sl], alpha[sl])
-            # inf/nan where poles meet or a vehicle is unstable: refused by the kernel's
-            # mask, recomputed by the robust path (np.errstate is thread-safe)
-            with np.errstate(all="ignore"):
-                lam, Vs, Vis, cond = stack_eig(A, t.blocks)
-                stack = modal_stack(lam, Vs, Vis, cond, t.B, Ca, t.Da, (wab,), t.distances,
-                                    policy, blocks=t.blocks, unweighted=False)
-                parts = speed_parts(speed_ms[sl, None], *(x[sl, None] for x in coef),
-                                    t.distances, (wab,), policy)
-                w, _, accepted = delayed_variances(stack, parts)
+            stack = stack_modal(t.at(k[sl], c[sl], alpha[sl]), (wab,), policy,
+                                unweighted=False)
+            parts = speed_parts(speed_ms[sl, None], *(x[sl, None] for x in coef),
+                                t.distances, (wab,), policy)
+            w, _, accepted = delayed_variances(stack, parts)
             var[sl], ok[sl], est[sl] = w[0, :, 0], accepted[:, 0], stack.error
 
         run_blocks(run, range(0, N, chunk), jobs)

@@ -21,7 +21,7 @@ matrix ``G`` for all parameters:
 So ``G = 2 Q Y + 2 sum_jk D_jk Z_jk^T``: two Lyapunov equations and one Fréchet derivative
 per wheelset pair per point, whatever the number of parameters. The parameter derivatives
 of the vehicle are exact: the Maxwell damper's from the batch template
-(:meth:`ayd_ss.comfort.template.MaxwellBatch.derivatives`), the suspension's by the exact
+(:meth:`ayd_ss.comfort.template.PlantFamily.derivatives`), the suspension's by the exact
 difference of the assembly (it is affine in each of :data:`AFFINE_FIELDS`).
 """
 

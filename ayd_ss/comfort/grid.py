@@ -27,7 +27,7 @@ from .closed_form import (
     track_coefficients,
     warn_accuracy,
 )
-from .kernel import delayed_variances, modal_stack, speed_parts, stack_eig
+from .kernel import delayed_variances, speed_parts, stack_modal
 from .model import ComfortModel, _wab_modal, as_spectrum
 from .prepared import BATCH_INSTEAD, refuse_nonlinear
 from .template import as_layout, reduced_batch
@@ -88,8 +88,8 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
     The design-grid kernel of :mod:`ayd_ss.studies.sweep`: configuration ``i`` (``k[i]``,
     ``c[i]``, ``alpha[i]`` in every anti-yaw position of ``vehicle``) is evaluated at every
     speed. Each configuration's matrix is assembled by broadcasting
-    (:class:`MaxwellBatch`) and eigendecomposed once, in a stack; the speed enters only
-    the residue sums of the closed form (track filter poles, delays), so a configuration
+    (:class:`~ayd_ss.comfort.template.PlantFamily`) and eigendecomposed once, in a stack;
+    the speed enters only the residue sums of the closed form (track filter poles, delays), so a configuration
     costs one eigendecomposition however many speeds it has. No Vehicle or ComfortModel is
     built per configuration, except where the closed form refuses (the same tests as
     :func:`nmv_many`: ill-conditioned eigenvectors, close poles, an unstable vehicle, a
@@ -177,14 +177,8 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
 
         def run(lo):
             sl = slice(lo, min(lo + size, nv))
-            A, Ca = t.matrices(k[sl], c[sl], alpha[sl])
-            # inf/nan where poles meet or a vehicle is unstable: refused by the kernel's
-            # mask, recomputed by the robust path (np.errstate is thread-safe)
-            with np.errstate(all="ignore"):
-                lam, Vs, Vis, cond = stack_eig(A, t.blocks)
-                stack = modal_stack(lam, Vs, Vis, cond, t.B, Ca, t.Da, wabs, t.distances,
-                                    policy, blocks=t.blocks)
-                weighted[:, sl], unweighted[sl], ok[sl] = delayed_variances(stack, parts)
+            stack = stack_modal(t.at(k[sl], c[sl], alpha[sl]), wabs, policy)
+            weighted[:, sl], unweighted[sl], ok[sl] = delayed_variances(stack, parts)
             est[sl] = stack.error
 
         run_blocks(run, range(0, nv, size), jobs)

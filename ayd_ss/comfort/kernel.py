@@ -43,7 +43,8 @@ import scipy.linalg as sla
 from ..options import Policy
 from . import closed_form as _cf
 
-__all__ = ["ModalStack", "SpeedParts", "stack_eig", "modal_stack", "plant_modal",
+__all__ = ["ModalStack", "SpeedParts", "WeightingPoles", "weighting_poles", "stack_eig",
+           "modal_stack", "stack_modal", "plant_modal",
            "speed_parts", "delayed_variances", "correlation_terms"]
 
 
@@ -392,6 +393,30 @@ def stack_eig(A: np.ndarray, blocks=()):
         Vs.append(V)
         Vis.append(Vi)
     return np.concatenate(lams, axis=1), Vs, Vis, nv * nvi
+
+
+def stack_modal(stack, wabs, policy: Policy, *, unweighted: bool = True) -> ModalStack:
+    """The :class:`ModalStack` of a :class:`~ayd_ss.comfort.template.PlantStack`.
+
+    Parameters
+    ----------
+    stack : PlantStack
+        ``b`` plants of one family (:meth:`~ayd_ss.comfort.template.PlantFamily.at`).
+    wabs : sequence of WeightingPoles
+    policy : Policy
+    unweighted : bool
+        Also the unweighted variances.
+
+    Returns
+    -------
+    ModalStack
+    """
+    # inf/nan where an eigenvector matrix is singular: refused by vehicle_ok (cond = nan)
+    with np.errstate(all="ignore"):
+        lam, Vs, Vis, cond = stack_eig(stack.A, stack.blocks)
+        return modal_stack(lam, Vs, Vis, cond, stack.B, stack.Ca, stack.Da, wabs,
+                           stack.distances, policy, blocks=stack.blocks,
+                           unweighted=unweighted)
 
 
 def _safe_inv(v):

@@ -12,8 +12,10 @@ the descriptions and the assembly of the vehicle's layout (:func:`as_layout`), s
 template cannot drift from the per-configuration assembly: :func:`maxwell_batch` compares
 the two before returning a template.
 
-:class:`MaxwellBatch` is the plant family of :func:`ayd_ss.nmv_many` and of the design grid;
-:meth:`MaxwellBatch.matrices` gives the stack ``(A, Ca)`` of any set of configurations.
+:class:`PlantFamily` is the family of plants of :func:`ayd_ss.nmv_many`, the design grid and
+the sweeps, affine in the damper's ``k`` and ``k/c``: :func:`plant_family` builds it from a
+vehicle and :meth:`PlantFamily.at` gives the frozen :class:`PlantStack` of any set of
+configurations, which the kernel (:mod:`ayd_ss.comfort.kernel`) takes.
 """
 
 from __future__ import annotations
@@ -33,17 +35,53 @@ from ..model.elements import VehicleDescription
 from ..model.parameters import VehicleParameters
 from ..model.vehicle import Vehicle
 
-__all__ = ["MaxwellBatch", "maxwell_batch", "reduced_batch", "VehicleLayout",
+__all__ = ["PlantFamily", "PlantStack", "plant_family", "maxwell_batch", "reduced_batch",
+           "VehicleLayout",
            "DescribedLayout", "as_layout", "SELF_CHECK", "MIRROR_PAIRS", "MIRROR_DAMPERS"]
 
 
 # -- the batch template ------------------------------------------------------------------
 
 @dataclass(frozen=True, eq=False)
-class MaxwellBatch:
-    """The reference vehicle's matrices as affine functions of the Maxwell damper.
+class PlantStack:
+    """``b`` plants of one family: one vehicle with ``b`` damper configurations.
 
-    Build with :func:`maxwell_batch`. Arrays are read-only.
+    Build with :meth:`PlantFamily.at`. The kernel's input
+    (:func:`ayd_ss.comfort.kernel.stack_modal`).
+
+    Attributes
+    ----------
+    A : ndarray (b, n, n)
+    Ca : ndarray (b, npoints, n)
+    B : ndarray (n, 2 nw)
+        Shared by the stack (the dampers do not touch the wheelsets).
+    Da : ndarray (npoints, 2 nw)
+    distances : ndarray (nw,)
+        Wheelset distances behind the leading one (m).
+    blocks : tuple of ndarray
+        Independent diagonal blocks of ``A`` that reach the outputs (empty: one block).
+    points, wheelsets : tuple of str
+    """
+
+    A: np.ndarray
+    Ca: np.ndarray
+    B: np.ndarray
+    Da: np.ndarray
+    distances: np.ndarray
+    blocks: tuple
+    points: tuple[str, ...]
+    wheelsets: tuple[str, ...]
+
+    def __len__(self) -> int:
+        return self.A.shape[0]
+
+
+@dataclass(frozen=True, eq=False)
+class PlantFamily:
+    """A vehicle's matrices as affine functions of its Maxwell anti-yaw dampers.
+
+    Build with :func:`plant_family` (or :func:`maxwell_batch`, :func:`reduced_batch`).
+    Arrays are read-only.
 
     Attributes
     ----------
@@ -161,6 +199,33 @@ class MaxwellBatch:
         ii = np.arange(n0, self.n)
         A[:, ii, ii] = -r[:, None]
         return A
+
+    def at(self, k, c, alpha) -> PlantStack:
+        """The frozen stack of the plants of configurations ``(k, c, alpha)``.
+
+        Parameters
+        ----------
+        k, c, alpha : array_like (N,)
+            Maxwell stiffness (N/m) and damping (N s/m), mounting angle (rad); not checked
+            here (the public functions check them).
+
+        Returns
+        -------
+        PlantStack
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> fam = plant_family()
+        >>> st = fam.at([1e7, 2e7], [5e5, 5e5], np.radians([10.0, 10.0]))
+        >>> len(st), st.points
+        (2, ('C', 'B1', 'B2'))
+        """
+        A, Ca = self.matrices(k, c, alpha)
+        for x in (A, Ca):
+            x.flags.writeable = False
+        return PlantStack(A, Ca, self.B, self.Da, self.distances, self.blocks, self.points,
+                          self.wheelsets)
 
     def matrices(self, k, c, alpha) -> tuple[np.ndarray, np.ndarray]:
         """``A`` and ``Ca`` of every configuration.
@@ -363,7 +428,7 @@ layout's own assembly before returning it (to 1e-12 relative)."""
 
 
 @lru_cache(maxsize=16)
-def maxwell_batch(vehicle=None) -> MaxwellBatch:
+def maxwell_batch(vehicle=None) -> PlantFamily:
     """The batch template of a vehicle with Maxwell anti-yaw dampers.
 
     Every array is read from the layout's descriptions and assembly
@@ -379,7 +444,7 @@ def maxwell_batch(vehicle=None) -> MaxwellBatch:
 
     Returns
     -------
-    MaxwellBatch
+    PlantFamily
 
     Raises
     ------
@@ -440,7 +505,7 @@ def maxwell_batch(vehicle=None) -> MaxwellBatch:
         for key, v in pt.row.items():
             P[i, names.index(key)] = v
     dnames = tuple(e.name for e in d0.elements if e.law is unit)
-    t = MaxwellBatch(_ro(A0), _ro(B), _ro(Ca0), _ro(base.D[:npt]), _ro(U), _ro(W),
+    t = PlantFamily(_ro(A0), _ro(B), _ro(Ca0), _ro(base.D[:npt]), _ro(U), _ro(W),
                      _ro(minv), _ro(P), tuple(pt.name for pt in base_desc.points),
                      tuple(base_desc.wheelsets), _ro(base_desc.wheelset_distances), layout,
                      dampers=dnames, coordinates=tuple(names))
@@ -448,7 +513,7 @@ def maxwell_batch(vehicle=None) -> MaxwellBatch:
     return t
 
 
-def _self_check(t: MaxwellBatch) -> None:
+def _self_check(t: PlantFamily) -> None:
     k, c, a = SELF_CHECK
     ref = t.layout.matrices(Maxwell(k, c), a)
     A, Ca = t.matrices([k], [c], [a])
@@ -496,7 +561,7 @@ def _clean(x, scale):
 
 
 @lru_cache(maxsize=16)
-def reduced_batch(vehicle=None) -> MaxwellBatch:
+def reduced_batch(vehicle=None) -> PlantFamily:
     """The template in mirror coordinates, split into independent blocks (the fast path).
 
     The front-rear mirror symmetry of the paper's layout (equal bogies, mirrored
@@ -515,8 +580,8 @@ def reduced_batch(vehicle=None) -> MaxwellBatch:
 
     Returns
     -------
-    MaxwellBatch
-        With :attr:`~MaxwellBatch.transform` and :attr:`~MaxwellBatch.blocks` set.
+    PlantFamily
+        With :attr:`~PlantFamily.transform` and :attr:`~PlantFamily.blocks` set.
     """
     layout = as_layout(vehicle)
     if layout is not vehicle:
@@ -543,7 +608,7 @@ def reduced_batch(vehicle=None) -> MaxwellBatch:
     P = _clean(t.P @ Tq, np.abs(t.P).max())
     Ca0 = _clean(t.Ca0 @ Tm, np.abs(t.Ca0).max())
     pair_avg = np.abs(Te) / np.abs(Te).sum(axis=0, keepdims=True)  # a pair shares its scale
-    y = MaxwellBatch(_ro(A0), _ro(B), _ro(Ca0), t.Da, _ro(U), _ro(W), t.minv, _ro(P),
+    y = PlantFamily(_ro(A0), _ro(B), _ro(Ca0), t.Da, _ro(U), _ro(W), t.minv, _ro(P),
                      t.points, t.wheelsets, t.distances, t.layout, _ro(Tm), (),
                      t.U, t.W, _ro(pair_avg), t.dampers, t.coordinates)
     # zero pattern of A over a few configurations (any k, c, alpha: the same pattern)
@@ -583,3 +648,31 @@ def reduced_batch(vehicle=None) -> MaxwellBatch:
     out = dataclasses.replace(y, blocks=tuple(blocks))
     _self_check(out)
     return out
+
+
+def plant_family(vehicle=None) -> PlantFamily:
+    """The plant family of a vehicle with Maxwell anti-yaw dampers (the fast form).
+
+    Parameters
+    ----------
+    vehicle : None, VehicleParameters, Vehicle or callable
+        As :func:`as_layout`: the vehicle whose anti-yaw dampers are replaced by each
+        configuration's Maxwell law.
+
+    Returns
+    -------
+    PlantFamily
+        :func:`reduced_batch` of the vehicle: in mirror coordinates, split into independent
+        blocks; :meth:`PlantFamily.at` gives stacks of its plants.
+    """
+    return reduced_batch(as_layout(vehicle))
+
+
+def __getattr__(name: str):
+    if name == "MaxwellBatch":  # the former name of the family
+        import warnings
+
+        warnings.warn("ayd_ss.comfort.template.MaxwellBatch is deprecated: use PlantFamily",
+                      DeprecationWarning, stacklevel=2)
+        return PlantFamily
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
