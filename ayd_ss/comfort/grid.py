@@ -89,8 +89,9 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
     ``c[i]``, ``alpha[i]`` in every anti-yaw position of ``vehicle``) is evaluated at every
     speed. Each configuration's matrix is assembled by broadcasting
     (:class:`~ayd_ss.comfort.template.PlantFamily`) and eigendecomposed once, in a stack;
-    the speed enters only the residue sums of the closed form (track filter poles, delays), so a configuration
-    costs one eigendecomposition however many speeds it has. No Vehicle or ComfortModel is
+    the speed enters only the residue sums of the closed form (track filter poles,
+    delays), so a configuration costs one eigendecomposition however many speeds it has.
+    No Vehicle or ComfortModel is
     built per configuration, except where the closed form refuses (the same tests as
     :func:`nmv_many`: ill-conditioned eigenvectors, close poles, an unstable vehicle, a
     law the assembly residualises, a spectrum without the ORE second-order form such as
