@@ -3,6 +3,13 @@ against the nonlinear simulation, the source of ``ERROR_TABLE``.
 
     python benchmarks/bench_nonlinear.py              # cost (a few seconds)
     python benchmarks/bench_nonlinear.py --simulate   # accuracy (minutes)
+    python benchmarks/bench_nonlinear.py --simulate --ratio 0.3 --v0 0.02 0.005 0.002
+        # accuracy of another law, c2 = ratio * c1, at chosen blow-off velocities
+
+The accuracy lines print, beside the measured error ``EL/sim - 1``, the estimate of
+:func:`ayd_ss.comfort.equivalent_linear.estimated_error` for the same damper (``est %``):
+the estimate holds where ``-est - 2 se <= EL/sim - 1 <= 2 se`` (it reads low by about the
+estimate, within two Monte Carlo standard errors).
 """
 
 from __future__ import annotations
@@ -47,22 +54,30 @@ def cost(repeat: int = 30) -> None:
 
 
 
-def accuracy(realisations: int, duration: float) -> None:
+def accuracy(realisations: int, duration: float, c2_over_c1: float = 0.1,
+             v0s=V0S) -> None:
+    """Equivalent-linear weighted RMS at C against :func:`simulate_nonlinear` for the law
+    ``k_s = 1e7, c1 = 5e5, c2 = c2_over_c1 c1`` at each blow-off velocity of ``v0s``."""
     from ayd_ss.comfort.simulate import simulate_nonlinear
 
     warnings.simplefilter("ignore")
+    c1 = 5e5
+    print(f"c2/c1 = {c2_over_c1:g}: {realisations} x {duration:g} s per v0")
     print(f"{'v0':>7} {'s/v0':>6} {'a_w EL':>8} {'a_w sim':>8} {'se %':>6} {'EL/sim-1 %':>11} "
-          f"{'kurt':>5}")
-    for v0 in V0S:
-        veh = Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, v0))
-        el = equivalent_linear_nmv(veh, SPEED)
+          f"{'est %':>6} {'kurt':>5} {'holds':>6}")
+    for v0 in v0s:
+        veh = Vehicle(damper=BlowOffDamper(1e7, c1, c2_over_c1 * c1, v0))
+        el = equivalent_linear_nmv(veh, SPEED, warn=False)
         sim = simulate_nonlinear(veh, SPEED, realisations=realisations, duration_s=duration)
-        ratio = el.info["equivalent_linear"]["dampers"]["ayd_front_outer"]["sigma_v_over_v0"]
+        d = el.info["equivalent_linear"]["dampers"]["ayd_front_outer"]
+        est = el.info["equivalent_linear"]["estimated_error"]
         p = sim.points["C"]
         kurt = sim.dampers["ayd_front_outer"].kurtosis
-        print(f"{v0:>7g} {ratio:>6.2f} {el['C'].rms:>8.4f} {p.rms:>8.4f} "
-              f"{100 * p.rms_se / p.rms:>6.2f} {100 * (el['C'].rms / p.rms - 1):>11.2f} "
-              f"{kurt:>5.2f}")
+        err, se = el["C"].rms / p.rms - 1, p.rms_se / p.rms
+        holds = -est - 2 * se <= err <= 2 * se
+        print(f"{v0:>7g} {d['sigma_v_over_v0']:>6.2f} {el['C'].rms:>8.4f} {p.rms:>8.4f} "
+              f"{100 * se:>6.2f} {100 * err:>11.2f} {100 * est:>6.2f} {kurt:>5.2f} "
+              f"{'yes' if holds else 'NO':>6}", flush=True)
 
 
 if __name__ == "__main__":
@@ -70,8 +85,11 @@ if __name__ == "__main__":
     ap.add_argument("--simulate", action="store_true")
     ap.add_argument("--realisations", type=int, default=4)
     ap.add_argument("--duration", type=float, default=300.0)
+    ap.add_argument("--ratio", type=float, default=0.1, help="c2 / c1 of the law (0.1)")
+    ap.add_argument("--v0", type=float, nargs="+", default=list(V0S),
+                    help="blow-off velocities, m/s")
     a = ap.parse_args()
     if a.simulate:
-        accuracy(a.realisations, a.duration)
+        accuracy(a.realisations, a.duration, a.ratio, a.v0)
     else:
         cost()

@@ -140,7 +140,8 @@ def register(sub) -> None:
     g.add_argument("--no-ayd", action="store_true", help="leave the anti-yaw dampers out")
     g.add_argument("--damper", metavar="NAME", default=None,
                    help="anti-yaw damper model (kelvin_voigt, maxwell, zener, maxwell_bushing, "
-                        "generalized_maxwell, inerter_spring_damper)")
+                        "generalized_maxwell, inerter_spring_damper, bilinear; a nonlinear "
+                        "law is linearised at every point: Gaussian equivalent linearisation)")
     g.add_argument("--damper-param", metavar="KEY=VALUES", nargs="+", default=None,
                    action="extend", dest="damper_param",
                    help="parameters of --damper, SI units; a comma list or START:STOP:STEP "
@@ -303,6 +304,8 @@ def run(args: argparse.Namespace) -> int:
                        "--force to replace it") from None
     except ValueError as exc:  # say the CLI option, not the keyword argument
         msg = re.sub(r"^speed_kmh\[\d+\]=", "speed_kmh=", str(exc))
+        if msg.startswith("method="):  # a nonlinear damper with another method
+            msg = re.sub(r"method='(\w+)'", r"--method \1", msg)
         for lib, opt in (("k=", "--k="), ("c=", "--c="), ("alpha_deg=", "--alpha="),
                          ("out=", "--out="),
                          ("psd_f_hz", "--psd"), ("track=", "--track="), ("speed_kmh", "--speed")):
@@ -329,6 +332,10 @@ def run(args: argparse.Namespace) -> int:
     what = ("no anti-yaw dampers" if not kw.get("anti_yaw", True)
             else damper_label(kw["damper"]) if "damper" in kw and "damper_params" not in kw
             else f"{kw['damper']} grid" if "damper" in kw else "maxwell k x c grid")
+    if ds.attrs.get("method") == "equivalent-linear":
+        warned = int(ds.status.astype(str).str.startswith("warning: equivalent-linear").sum())
+        what += (f" (equivalent-linear: {warned} point(s) whose estimated error exceeds "
+                 f"{100 * ds.estimated_error.attrs['warn_threshold']:g} %)")
     print(f"wrote {args.out}: {sizes}; {what}; {bad} failed configuration(s); "
           f"{elapsed:.1f} s")
     if bad:

@@ -52,7 +52,7 @@ from .plant import Plant, PointMap
 
 __all__ = ["TOLERANCE", "ANDERSON_MEMORY", "WARN_ERROR", "ERROR_TABLE",
            "EquivalentLinearWarning", "DamperLinearisation", "Linearisation", "linearise",
-           "equivalent_linear_nmv", "estimated_error", "has_nonlinear"]
+           "equivalent_linear_nmv", "estimated_error", "accuracy_warning", "has_nonlinear"]
 
 TOLERANCE = 1e-5
 """Default relative tolerance on every ``c_eq`` at the fixed point."""
@@ -334,6 +334,26 @@ def linearise(
     return Linearisation(lin, dampers, it, tol, var, time.perf_counter() - t0)
 
 
+def accuracy_warning(lin: Linearisation) -> str | None:
+    """The warning text of a linearisation whose estimated error exceeds
+    :data:`WARN_ERROR` (naming ``sigma_v / v0`` of the worst damper), else None.
+
+    Parameters
+    ----------
+    lin : Linearisation
+
+    Returns
+    -------
+    str or None
+    """
+    worst = max(lin.dampers.values(), key=lambda d: d.estimated_error, default=None)
+    if worst is None or not worst.estimated_error > WARN_ERROR:
+        return None
+    return (f"equivalent-linear result at sigma_v/v0 = {worst.ratio:.2g} ({worst.name}): "
+            f"its weighted RMS may be about {100 * worst.estimated_error:.0f} % low; check "
+            "it with the nonlinear simulation (ayd_ss.comfort.simulate.simulate_nonlinear)")
+
+
 def equivalent_linear_nmv(
     vehicle: Vehicle | VehicleDescription,
     speed_kmh: float,
@@ -381,11 +401,8 @@ def equivalent_linear_nmv(
         v = nmv_from_rms(r)
         pts[p.name] = PointComfort(r, ru, v, comfort_class(v))
     info = {"equivalent_linear": lin.to_dict()}
-    worst = max(lin.dampers.values(), key=lambda d: d.estimated_error, default=None)
-    if worst is not None and worst.estimated_error > WARN_ERROR:
-        msg = (f"equivalent-linear result at sigma_v/v0 = {worst.ratio:.2g} ({worst.name}): "
-               f"its weighted RMS may be about {100 * worst.estimated_error:.0f} % low; check "
-               "it with the nonlinear simulation (ayd_ss.comfort.simulate.simulate_nonlinear)")
+    msg = accuracy_warning(lin)
+    if msg is not None:
         info["warning"] = msg
         if warn:
             warnings.warn(msg, EquivalentLinearWarning, stacklevel=2)

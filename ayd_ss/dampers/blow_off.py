@@ -159,6 +159,12 @@ class NonlinearDamper(DamperModel):
                     out = out + d * describing_factor(np.where(A > 0, vk / A, np.inf))
         return out
 
+    def with_damping(self, c: float) -> NonlinearDamper:
+        """The same valve at another damping level: the law whose small-amplitude damping
+        ``f'(0)`` is ``c`` (N s/m, > 0), every slope scaled by the same factor, at the same
+        knee velocities and ``k_s``."""
+        raise NotImplementedError
+
     def equivalent(self, c: float) -> Maxwell:
         """The Maxwell element ``(k_s, c)``: the law with its dashpot linearised to ``c``."""
         return Maxwell(k=self.k_s, c=c)
@@ -216,6 +222,19 @@ class BlowOffDamper(NonlinearDamper):
     @property
     def knots(self) -> tuple[float, ...]:
         return (self.v0,)
+
+    def with_damping(self, c: float) -> BlowOffDamper:
+        """``c1 = c`` and ``c2 = c (c2 / c1)`` (``c1 = c2`` stays exactly so); ``k_s``
+        and ``v0`` unchanged.
+
+        Examples
+        --------
+        >>> from ayd_ss.dampers import BlowOffDamper
+        >>> BlowOffDamper(1e7, 5e5, 5e4, 0.02).with_damping(1e6)
+        BlowOffDamper(k_s=10000000.0, c1=1000000.0, c2=100000.0, v0=0.02)
+        """
+        c = _slope("c", c)
+        return BlowOffDamper(self.k_s, c, c * (self.c2 / self.c1), self.v0)
 
     @property
     def slopes(self) -> tuple[float, ...]:
@@ -279,6 +298,13 @@ class TableDamper(NonlinearDamper):
     @property
     def knots(self) -> tuple[float, ...]:
         return self.v if self.c_end is not None else self.v[:-1]
+
+    def with_damping(self, c: float) -> TableDamper:
+        """Every force (and ``c_end``) scaled by ``c / f'(0)``; velocities and ``k_s``
+        unchanged."""
+        s = _slope("c", c) / self.slopes[0]
+        return TableDamper(self.k_s, self.v, tuple(s * x for x in self.f),
+                           None if self.c_end is None else s * self.c_end)
 
     @property
     def slopes(self) -> tuple[float, ...]:

@@ -296,22 +296,33 @@ def sweep(
     return run_sweep(spec, how)
 
 
-_NONLINEAR_INSTEAD = ("ayd_ss.evaluate(Vehicle(damper=...), speed_kmh) per speed and track "
-                      "(Gaussian equivalent linearisation), or ayd_ss.studies.blow_off_study"
-                      ".blow_off_study over the blow-off velocity")
+_NONLINEAR_INSTEAD = ("damper=<the law> (or damper='bilinear' with damper_params, whose "
+                      "list values are dimensions) and a base vehicle without it")
 
 
-def _refuse_nonlinear(base: Vehicle, plan, comfort: bool) -> None:
-    """A nonlinear damper in the base vehicle (which the grid's dampers would silently
-    replace) or, for comfort results, in the grid: one line naming it."""
+def _nonlinear_elements(base: Vehicle, plan, comfort: bool, method: str) -> tuple[str, ...]:
+    """The elements whose nonlinear laws the sweep linearises (empty: none, or no comfort
+    result asked: the modes take the small-amplitude law).
+
+    A nonlinear damper in the base vehicle, which the grid's dampers would silently
+    replace, is refused in one line; so is a method other than ``"exact"`` with a
+    nonlinear damper in the grid (the linearisation iterates on exact variances).
+    """
     from ...comfort.prepared import refuse_nonlinear
     from ...dampers import is_nonlinear
+    from ...dampers.nonlinear_dynamics import nonlinear_elements
 
     refuse_nonlinear(base, "sweep (as the base vehicle: the grid sets its damper)",
                      _NONLINEAR_INSTEAD)
-    bad = next((d for d, _ in plan.configs if is_nonlinear(d)), None) if comfort else None
-    if bad is not None:
-        refuse_nonlinear(dataclasses.replace(base, damper=bad), "sweep", _NONLINEAR_INSTEAD)
+    law = next((d for d, _ in plan.configs if is_nonlinear(d)), None) if comfort else None
+    if law is None:
+        return ()
+    if method != "exact":
+        raise ValueError(f"method={method!r} is not allowed with a nonlinear damper "
+                         f"({law.kind}): its Gaussian equivalent linearisation iterates on "
+                         "exact variances; expected method='exact'")
+    veh = dataclasses.replace(base, damper=law)
+    return tuple(nonlinear_elements(veh.description))
 
 
 def run_sweep(spec: SweepSpec, execution: Execution | None = None):
@@ -354,7 +365,7 @@ def run_sweep(spec: SweepSpec, execution: Execution | None = None):
         raise ValueError("nmv=False is not allowed without psd_f_hz or modal=True: expected "
                          "something to compute")
     base = _base_vehicle(spec.vehicle, spec.params)
-    _refuse_nonlinear(base, plan, spec.nmv or fgrid is not None)
+    elements = _nonlinear_elements(base, plan, spec.nmv or fgrid is not None, method)
     points = _point_info(base)
     from ...model.modal import carbody_modes
 
@@ -371,7 +382,8 @@ def run_sweep(spec: SweepSpec, execution: Execution | None = None):
     nveh = len(plan.configs)
     nsp = len(speeds)
     per_task, per_block = chunk_layout(
-        nveh, nsp, method=method if spec.nmv else "exact",
+        nveh, nsp, method="equivalent-linear" if elements else method if spec.nmv
+        else "exact",
         n_tracks=len(tracks) * (len(_job_weightings(index, weighting)) if spec.nmv else 1),
         n_psd=len(fgrid or ()), chunk_size=chunk_size, modal=bool(spec.modal),
         batched=bool(batched and spec.nmv and method == "exact" and plan.configs
@@ -381,7 +393,7 @@ def run_sweep(spec: SweepSpec, execution: Execution | None = None):
 
     job = _Job(base, tuple(p[0] for p in points), tuple(map(float, speeds)), tuple(tracks),
                method, weighting, bool(spec.nmv), fgrid, bool(spec.psd_weighted),
-               bool(spec.modal), index, modes, batched)
+               bool(spec.modal), index, modes, batched, elements)
     hash_src = json.dumps([SWEEP_FORMAT, __version__, _vehicle_key(base), points,
                            repr(dataclasses.replace(job, vehicle=None)), plan.key,
                            [(d, list(map(str, v))) for d, v in plan.vdims], track_dim],
@@ -450,7 +462,7 @@ def run_sweep(spec: SweepSpec, execution: Execution | None = None):
     for i in range(len(chunks)):
         if i not in done:
             results.fail(chunks[i], failed.get(i, "error: not computed"))
-    floats = _float_values(job, results.vw, results.vu, results.psd)
+    floats = _float_values(job, results.vw, results.vu, results.psd, results.lin)
     ds = _dataset(layout, results, floats)
     ds.attrs.update(attrs)
     return ds

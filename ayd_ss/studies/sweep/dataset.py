@@ -19,10 +19,12 @@ from ...io import sweep_store as _store
 from ...model.vehicle import Vehicle
 from .checkpoints import SWEEP_FORMAT, _load_chunk, _part_path
 from .plan import _index_weighting, _Plan, _track_A, _track_labels
-from .tasks import _Job, _one_line
+from .tasks import LINEARISATION_KEYS, _Job, _one_line
 
 _UNITS = {"speed_kmh": "km/h", "k": "N/m", "c": "N s/m", "alpha_deg": "deg", "f_hz": "Hz",
           "track_A": "rad m", "point_xi": "m"}
+
+_NO_UNITS = {"damper_element": "vehicle element with a nonlinear anti-yaw damper law"}
 
 
 _LONG = {"speed_kmh": "running speed", "k": "anti-yaw damper stiffness",
@@ -80,6 +82,10 @@ class _Results:
         self.freq = np.full((nveh, nm), np.nan)
         self.zeta = np.full_like(self.freq, np.nan)
         self.mstat = np.full(nveh, "", dtype=object)
+        ne = len(job.elements)
+        self.lin = {"c_eq": np.full((nveh, nt, ns, ne), np.nan),
+                    "sigma_v": np.full((nveh, nt, ns, ne), np.nan),
+                    "lin_error": np.full((nveh, nt, ns), np.nan)} if floats and ne else None
 
     def add(self, task, data: Mapping[str, np.ndarray]) -> None:
         idx, s0, s1 = task
@@ -93,6 +99,8 @@ class _Results:
             target = getattr(self, name)
             if target is not None:
                 _put(target, name, a, b, s0, s1, data[name])
+        for name, target in (self.lin or {}).items():
+            _put(target, name, a, b, s0, s1, data[name])
 
     def fail(self, task, why: str) -> None:
         idx, s0, s1 = task
@@ -101,7 +109,8 @@ class _Results:
             self.mstat[idx[0]:idx[-1] + 1] = why
 
 
-_SPEED_AXIS = {"vw": 3, "vu": 2, "psd": 2}  # speed axis of each computed array
+_SPEED_AXIS = {"vw": 3, "vu": 2, "psd": 2,  # speed axis of each computed array
+               "c_eq": 2, "sigma_v": 2, "lin_error": 2}
 
 
 def _put(target, name, a, b, s0, s1, values) -> None:
@@ -110,9 +119,10 @@ def _put(target, name, a, b, s0, s1, values) -> None:
     target[tuple(key)] = values
 
 
-def _float_values(job: _Job, vw, vu, psd) -> dict[str, tuple[np.ndarray, list[str]]]:
+def _float_values(job: _Job, vw, vu, psd, lin=None) -> dict[str, tuple[np.ndarray, list[str]]]:
     """name -> (values (vehicles, track, speed, ...), the dims after speed) of each float
-    variable, from the variances and PSDs of a block of vehicles and speeds."""
+    variable, from the variances and PSDs of a block of vehicles and speeds (and, with
+    nonlinear dampers, ``lin``: the arrays of :data:`~.tasks.LINEARISATION_KEYS`)."""
     from ...comfort.indices import RIDE_INDICES
 
     out: dict[str, tuple[np.ndarray, list[str]]] = {}
@@ -126,6 +136,10 @@ def _float_values(job: _Job, vw, vu, psd) -> dict[str, tuple[np.ndarray, list[st
         out["rms_unweighted"] = (np.sqrt(vu, out=vu), ["point"])  # vu is not used again
     if job.psd_f_hz:
         out["psd"] = (psd, ["f_hz", "point"])
+    if job.elements:
+        out["c_eq"] = (lin["c_eq"], ["damper_element"])
+        out["sigma_v"] = (lin["sigma_v"], ["damper_element"])
+        out["estimated_error"] = (lin["lin_error"], [])
     return out
 
 
@@ -134,8 +148,11 @@ def _float_shapes(layout: _Layout) -> dict[str, tuple[tuple[int, ...], list[str]
     job = layout.job
     nt, npt, nf = len(layout.tracks), len(layout.points), len(job.psd_f_hz or ())
     nw = len(job.weightings)
+    ne = len(job.elements)
     vals = _float_values(job, np.empty((0, nw, nt, 0, npt)), np.empty((0, nt, 0, npt)),
-                         np.empty((0, nt, 0, nf, npt)))
+                         np.empty((0, nt, 0, nf, npt)),
+                         {"c_eq": np.empty((0, nt, 0, ne)), "sigma_v": np.empty((0, nt, 0, ne)),
+                          "lin_error": np.empty((0, nt, 0))})
     return {name: ((layout.nveh, nt, len(layout.speeds), *a.shape[3:]), extra)
             for name, (a, extra) in vals.items()}
 
@@ -167,6 +184,8 @@ def _dataset(layout: _Layout, res: _Results, floats):
         data[name] = (grid_dims + extra, a.reshape(vshape + [nt, ns] + list(a.shape[3:])))
     if job.psd_f_hz:
         coords["f_hz"] = ("f_hz", np.asarray(job.psd_f_hz))
+    if job.elements:
+        coords["damper_element"] = ("damper_element", list(job.elements))
     ds = xr.Dataset(data, coords=coords)
     if not layout.track_dim:
         ds = ds.isel(track=0, drop=True).assign_coords(track_A=_track_A(tracks[0]))
@@ -202,14 +221,17 @@ def _write_from_parts(path: Path, layout: _Layout, chunks, parts: Path, attrs, c
     cache: dict[int, dict] = {}
     need = {"vw", "vu"} if job.nmv else set()
     need |= {"psd"} if job.psd_f_hz else set()
+    need |= set(LINEARISATION_KEYS) if job.elements else set()
 
     def fill(r0, r1, c0, c1):
         a, b = r0 * per_row, r1 * per_row
         nt, npt, nf = len(layout.tracks), len(layout.points), len(job.psd_f_hz or ())
+        ne = len(job.elements)
         shp = {"vw": (b - a, len(job.weightings), nt, c1 - c0, npt),
-               "vu": (b - a, nt, c1 - c0, npt), "psd": (b - a, nt, c1 - c0, nf, npt)}
-        buf = {name: np.full(shp[name], np.nan) if name in need else None
-               for name in ("vw", "vu", "psd")}
+               "vu": (b - a, nt, c1 - c0, npt), "psd": (b - a, nt, c1 - c0, nf, npt),
+               "c_eq": (b - a, nt, c1 - c0, ne), "sigma_v": (b - a, nt, c1 - c0, ne),
+               "lin_error": (b - a, nt, c1 - c0)}
+        buf = {name: np.full(shp[name], np.nan) if name in need else None for name in shp}
         used = set()
         for i, (ta, tb, ts0, ts1) in enumerate(spans):
             va, vb, sa, sb = max(a, ta), min(b, tb), max(c0, ts0), min(c1, ts1)
@@ -225,7 +247,7 @@ def _write_from_parts(path: Path, layout: _Layout, chunks, parts: Path, attrs, c
                 _put(buf[name], name, va - a, vb - a, sa - c0, sb - c0, src[tuple(key)])
         for i in set(cache) - used:  # keep only what the next slab may share
             del cache[i]
-        vals = _float_values(job, buf["vw"], buf["vu"], buf["psd"])
+        vals = _float_values(job, buf["vw"], buf["vu"], buf["psd"], buf)
         out = {}
         for name, (v, extra) in vals.items():
             src_dims = layout.grid_dims + extra
@@ -250,6 +272,9 @@ def _annotate(ds, job, plan) -> None:
         elif name == "track":
             ds[name].attrs.update(long_name="track spectrum")
     ds["point"].attrs["long_name"] = "output point of the vehicle description"
+    for name, text in _NO_UNITS.items():
+        if name in ds.coords:
+            ds[name].attrs["long_name"] = text
     for name, _ in plan.vdims:
         if name not in _UNITS and name != "damper":
             ds[name].attrs["long_name"] = f"damper parameter {name} (SI units)"
@@ -266,6 +291,13 @@ def _annotate(ds, job, plan) -> None:
         "damping_ratio": {"units": "1", "long_name": "modal damping ratio"},
         "status": {"long_name": "'ok', 'warning: ...' or 'error: ...' (values then NaN)"},
         "modal_status": {"long_name": "'ok', 'warning: ...' or 'error: ...'"},
+        "c_eq": {"units": "N s/m", "long_name": "Gaussian equivalent damping E[f'(v)] of the "
+                 "element's nonlinear dashpot at the point (NaN: a linear law)"},
+        "sigma_v": {"units": "m s-1", "long_name": "RMS dashpot velocity of the element in the "
+                    "equivalent linear vehicle"},
+        "estimated_error": {"units": "1", "long_name": "estimated relative error of the "
+                            "equivalent-linear weighted RMS (it reads low; largest over the "
+                            "dampers); the status warns above warn_threshold"},
     }
     from ...comfort.indices import RIDE_INDICES
     from ...weighting.filters import WEIGHTINGS
@@ -283,10 +315,15 @@ def _annotate(ds, job, plan) -> None:
     for name, attrs in var_attrs.items():
         if name in ds:
             ds[name].attrs.update(attrs)
+    if "estimated_error" in ds:
+        from ...comfort.equivalent_linear import WARN_ERROR
+
+        ds["estimated_error"].attrs["warn_threshold"] = WARN_ERROR
     ds.attrs.update({
         "title": "ayd_ss sweep: vertical ride comfort with anti-yaw dampers",
         "reference": "Dumitriu & Stanica, Applied Sciences 10, 8167 (2020)",
-        "method": job.method, "weighting": job.weighting,
+        **_method_attrs(job),
+        "weighting": job.weighting,
         **({} if job.index == ("nmv",) else {"indices": " ".join(job.index)}),
         "tracks": ", ".join(f"{t.name or 'A'}={t.A:g} rad m" if isinstance(t, TrackSpectrum)
                             else str(getattr(t, "name", "") or t) for t in job.tracks),
@@ -295,6 +332,18 @@ def _annotate(ds, job, plan) -> None:
         **{key: (v if isinstance(v, (str, float, int)) else str(v))
            for key, v in plan.attrs.items()},
     })
+
+
+def _method_attrs(job: _Job) -> dict[str, Any]:
+    """The dataset's ``method``: ``"equivalent-linear"`` when a damper of the grid is
+    nonlinear (its linear ones, if any, then by ``linear_method``)."""
+    if not job.elements:
+        return {"method": job.method}
+    from ...comfort.equivalent_linear import TOLERANCE
+
+    return {"method": "equivalent-linear", "linear_method": job.method,
+            "linearisation": "Gaussian statistical linearisation of each nonlinear dashpot, "
+                             f"c_eq = E[f'(v)], fixed point to a relative {TOLERANCE:g}"}
 
 
 def _vehicle_text(vehicle: Vehicle) -> str:

@@ -238,7 +238,10 @@ def _track_labels(tracks) -> list:
 _COST_VEHICLE_S = 2e-3
 
 
-_COST_SPEED_S = {"exact": 3e-5, "pade": 1.0, "frequency": 0.6}
+_COST_SPEED_S = {"exact": 3e-5, "pade": 1.0, "frequency": 0.6,
+                 # a nonlinear damper: its Gaussian equivalent linearisation at each speed
+                 # (3 to 7 exact evaluations, 6 to 20 ms; benchmarks/bench_nonlinear.py)
+                 "equivalent-linear": 1e-2}
 
 
 _COST_SPEED_UNKNOWN_S = 1.0  # a method registered later: assume it is slow

@@ -15,7 +15,7 @@ from ..._threads import single_threaded_blas
 from ..._units import kmh_to_ms
 from ..._version import __version__
 from ...comfort.model import ComfortModel
-from ...dampers import Maxwell
+from ...dampers import Maxwell, is_nonlinear
 from ...excitation.track import TrackSpectrum
 from ...io.sweep_store import encode_text
 from ...model.vehicle import Vehicle
@@ -40,6 +40,9 @@ class _Job:
     index: tuple[str, ...] = ("nmv",)
     modes: tuple[str, ...] = ("bounce", "pitch", "bending")  # the vehicle's carbody modes
     batched: bool = True  # exact Maxwell variances by the batched closed form
+    # the elements whose nonlinear laws are linearised (the ``damper_element`` dim; empty
+    # when no damper of the grid is nonlinear or no comfort result is asked)
+    elements: tuple[str, ...] = ()
 
     @property
     def weightings(self) -> tuple[str, ...]:
@@ -69,6 +72,7 @@ def _vehicle_result(job: _Job, damper, alpha_deg: float, s0: int, s1: int,
         "psd": np.full((nt, ns, nf, npt), np.nan),
         "freq": np.full(len(job.modes), np.nan), "zeta": np.full(len(job.modes), np.nan),
         "modal_status": np.array("ok", dtype=object),
+        **_linearisation_arrays(job, (nt, ns)),
     }
     speeds = np.array([kmh_to_ms(v) for v in job.speeds_kmh[s0:s1]])
     with warnings.catch_warnings(record=True) as caught:
@@ -88,6 +92,10 @@ def _vehicle_result(job: _Job, damper, alpha_deg: float, s0: int, s1: int,
                 res["zeta"] = np.array([ma[m].damping_ratio for m in job.modes])
             except Exception as exc:
                 res["modal_status"] = np.array("error: " + _one_line(exc), dtype=object)
+        if job.elements and is_nonlinear(damper):
+            if ns:
+                _linearised(job, veh, s0, s1, res)
+            return _note_warnings(res, caught)
         models: dict[str, ComfortModel] = {}  # one per weighting of the indices
         variances = variances and job.nmv
         needed = (job.weightings if variances else ()) + ((job.weighting,) if nf else ())
@@ -117,6 +125,63 @@ def _vehicle_result(job: _Job, damper, alpha_deg: float, s0: int, s1: int,
                 except Exception as exc:
                     res["status"][it, js] = "error: " + _one_line(exc)
     return _note_warnings(res, caught)
+
+
+LINEARISATION_KEYS = ("c_eq", "sigma_v", "lin_error")
+"""The arrays of a task with nonlinear dampers: per (track, speed) point each element's
+``c_eq`` and ``sigma_v``, and the linearisation's estimated error."""
+
+
+def _linearisation_arrays(job: _Job, shape: tuple[int, ...]) -> dict[str, np.ndarray]:
+    """NaN arrays of :data:`LINEARISATION_KEYS` for points of ``shape`` (none without
+    nonlinear dampers in the grid); NaN stays for a linear damper of a mixed grid."""
+    if not job.elements:
+        return {}
+    ne = len(job.elements)
+    return {"c_eq": np.full((*shape, ne), np.nan), "sigma_v": np.full((*shape, ne), np.nan),
+            "lin_error": np.full(shape, np.nan)}
+
+
+def _linearised(job: _Job, veh: Vehicle, s0: int, s1: int, res) -> None:
+    """Every (track, speed) point of a vehicle with nonlinear dampers, by its Gaussian
+    equivalent linearisation (:func:`~ayd_ss.comfort.equivalent_linear.linearise`, the
+    route of :func:`ayd_ss.evaluate`): the variances of ``job.weighting`` are those of
+    the fixed point, the other weightings' (the ride indices) those of the linearised
+    vehicle (the route of :func:`ayd_ss.ride_index`), and the PSDs too. A point whose
+    estimated error exceeds the warning threshold gets the warning in its status."""
+    from ...comfort.equivalent_linear import accuracy_warning, linearise
+
+    nf = len(job.psd_f_hz or ())
+    for it, spec in enumerate(job.tracks):
+        for js, v_kmh in enumerate(job.speeds_kmh[s0:s1]):
+            try:
+                lin = linearise(veh, v_kmh, spec, weighting=job.weighting)
+                vw, vu = lin.variances
+                for iw, w in enumerate(job.weightings if job.nmv else ()):
+                    vw_w = vw if w == job.weighting else ComfortModel(
+                        lin.description, weighting=w).variances(kmh_to_ms(v_kmh), spec)[0]
+                    if not (_valid(vw_w) and _valid(vu)):
+                        raise ValueError(f"non-physical variances {vw_w}, {vu}")
+                    res["vw"][iw, it, js] = vw_w
+                if job.nmv:
+                    res["vu"][it, js] = vu
+                if nf:
+                    model = ComfortModel(lin.description, weighting=job.weighting)
+                    G = model.psd(np.asarray(job.psd_f_hz), kmh_to_ms(v_kmh), spec,
+                                  weighted=job.psd_weighted)
+                    if not np.all(np.isfinite(G)):
+                        raise ValueError("the PSD is not finite")
+                    res["psd"][it, js] = G
+            except Exception as exc:  # a failed point is a result, not a crash
+                res["status"][it, js] = "error: " + _one_line(exc)
+                continue
+            d = [lin.dampers.get(n) for n in job.elements]
+            res["c_eq"][it, js] = [x.c_eq if x else np.nan for x in d]
+            res["sigma_v"][it, js] = [x.sigma_v if x else np.nan for x in d]
+            res["lin_error"][it, js] = lin.estimated_error
+            msg = accuracy_warning(lin)
+            if msg is not None:
+                res["status"][it, js] = "warning: " + msg
 
 
 def _note_warnings(res, caught):
@@ -180,7 +245,8 @@ def _compute_chunk(job: _Job, configs: list[tuple[Any, float]], s0: int,
              "status": np.full((nv, nt, ns), "ok", dtype=object),
              "psd": np.full((nv, nt, ns, nf, npt), np.nan),
              "freq": np.full((nv, nm), np.nan), "zeta": np.full((nv, nm), np.nan),
-             "modal_status": np.full(nv, "ok", dtype=object)}
+             "modal_status": np.full(nv, "ok", dtype=object),
+             **_linearisation_arrays(job, (nv, nt, ns))}
     if batch:
         keep = [b for b, j in enumerate(batch) if not redo[j]]
         rows = [batch[b] for b in keep]
