@@ -5,6 +5,7 @@ against the nonlinear simulation, the source of ``ERROR_TABLE``.
     python benchmarks/bench_nonlinear.py --simulate   # accuracy (minutes)
     python benchmarks/bench_nonlinear.py --simulate --ratio 0.3 --v0 0.02 0.005 0.002
         # accuracy of another law, c2 = ratio * c1, at chosen blow-off velocities
+    python benchmarks/bench_nonlinear.py --sweep      # a sweep and an optimum (a minute)
 
 The accuracy lines print, beside the measured error ``EL/sim - 1``, the estimate of
 :func:`ayd_ss.comfort.equivalent_linear.estimated_error` for the same damper (``est %``):
@@ -54,6 +55,59 @@ def cost(repeat: int = 30) -> None:
 
 
 
+def sweep_cost() -> None:
+    """A sweep of the bilinear law over ``v0`` x speeds (one process) against a Maxwell
+    sweep of as many points (``c`` x speeds, one process, the per-vehicle path and the
+    batched one), and the nonlinear optimum against the Maxwell one."""
+    import numpy as np
+
+    import ayd_ss.studies.sweep as sw
+    from ayd_ss.studies.optimum import optimal_damping
+
+    warnings.simplefilter("ignore")
+    speeds = np.arange(50.0, 401.0, 25.0)
+    v0s = [0.002, 0.003, 0.005, 0.01, 0.02, 0.05]
+    cs = [1e5, 2e5, 3e5, 5e5, 7e5, 1e6]
+
+    def best(run, repeat=3):  # minimum of warm runs (the first one pays the imports)
+        run()
+        times = []
+        for _ in range(repeat):
+            t = time.perf_counter()
+            out = run()
+            times.append(time.perf_counter() - t)
+        return min(times), out
+
+    t_nl, ds = best(lambda: sw.sweep(speeds, damper="bilinear", jobs=1, progress=False,
+                                     damper_params={"k_s": 1e7, "c1": 5e5, "c2": 5e4,
+                                                    "v0": v0s}))
+    n = ds.status.size
+    sw.BATCHED = False
+    t_lin, _ = best(lambda: sw.sweep(speeds, k=1e7, c=cs, jobs=1, progress=False))
+    sw.BATCHED = True
+    t_b, _ = best(lambda: sw.sweep(speeds, k=1e7, c=cs, jobs=1, progress=False))
+    warned = int((ds.estimated_error > ds.estimated_error.attrs["warn_threshold"]).sum())
+    print(f"sweep of {n} points ({len(v0s)} v0 x {len(speeds)} speeds), jobs=1:")
+    print(f"  bilinear (equivalent-linear) {t_nl:6.2f} s  {1e3 * t_nl / n:6.2f} ms/point "
+          f"({warned} points warned)")
+    print(f"  maxwell, per vehicle         {t_lin:6.2f} s  {1e3 * t_lin / n:6.2f} ms/point")
+    print(f"  maxwell, batched             {t_b:6.2f} s  {1e3 * t_b / n:6.2f} ms/point")
+    from ayd_ss import nmv
+
+    t_one, _ = best(lambda: nmv(250.0), repeat=30)
+    print(f"  ratio bilinear / maxwell per vehicle: {t_nl / t_lin:.1f}; bilinear per point / "
+          f"one linear ayd_ss.nmv call ({1e3 * t_one:.2f} ms): {t_nl / n / t_one:.1f}")
+    t = time.perf_counter()
+    mx = optimal_damping(1e7)
+    t_m = time.perf_counter() - t
+    t = time.perf_counter()
+    nl = optimal_damping(damper=BlowOffDamper(1e7, 5e5, 5e4, 0.015))
+    t_n = time.perf_counter() - t
+    print(f"optimal_damping at C, 300 km/h: maxwell k=1e7 c={mx.c:.4g} NMV={mx.nmv:.4f} "
+          f"({mx.evaluations} evaluations, {t_m:.2f} s); bilinear c2/c1=0.1 v0=0.015 "
+          f"c1={nl.c:.4g} NMV={nl.nmv:.4f} ({nl.evaluations} evaluations, {t_n:.2f} s)")
+
+
 def accuracy(realisations: int, duration: float, c2_over_c1: float = 0.1,
              v0s=V0S) -> None:
     """Equivalent-linear weighted RMS at C against :func:`simulate_nonlinear` for the law
@@ -88,8 +142,11 @@ if __name__ == "__main__":
     ap.add_argument("--ratio", type=float, default=0.1, help="c2 / c1 of the law (0.1)")
     ap.add_argument("--v0", type=float, nargs="+", default=list(V0S),
                     help="blow-off velocities, m/s")
+    ap.add_argument("--sweep", action="store_true")
     a = ap.parse_args()
-    if a.simulate:
+    if a.sweep:
+        sweep_cost()
+    elif a.simulate:
         accuracy(a.realisations, a.duration, a.ratio, a.v0)
     else:
         cost()

@@ -156,11 +156,11 @@ c_grid = np.logspace(4, 7, 49)  # N s/m
 fine = sweep([300.0], k=list(TABLE3_K), c=c_grid, jobs=1, progress=False)
 base = sweep([300.0], anti_yaw=False, jobs=1, progress=False)
 fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
-for ax, (point, plabel) in zip(axes, points):
+for ax, (_point, plabel) in zip(axes, points):
     for k, color in zip(TABLE3_K, ["C0", "C1", "C2"]):
         ax.semilogx(c_grid, fine.nmv.sel(k=k, point=plabel).squeeze(), color=color,
                     label=f"k = {k:.0e} N/m")
-        opt = next(r for r in t3.rows if r.k == k and r.point == point)
+        opt = next(r for r in t3.rows if r.k == k and r.point == plabel)
         ax.plot(opt.c, opt.nmv, "o", color=color)
     ax.axhline(float(base.nmv.sel(point=plabel).squeeze()), color="k", ls="--", lw=1,
                label="no anti-yaw dampers")

@@ -100,11 +100,31 @@ def test_eig_says_small_amplitude(capsys):
     assert "small-amplitude" not in _run(capsys, ["eig"]).out
 
 
-def test_sweep_refuses_a_bilinear_damper(capsys, tmp_path):
+def test_sweep_of_a_bilinear_damper_is_equivalent_linear(capsys, tmp_path):
+    import xarray as xr
+
     out = str(tmp_path / "s.nc")
-    line = fails(capsys, ["sweep", *SPEED, *BUSY, "--out", out, "--jobs", "1"],
-                 "not allowed in sweep")
-    assert "bilinear" in line
+    text = _run(capsys, ["sweep", *SPEED, *LAW, "v0=0.002,0.01", "--out", out, "--jobs", "1",
+                         "--no-progress"]).out
+    # v0 = 2 mm/s warns (sigma_v / v0 of 2 to 5), 10 mm/s does not
+    assert "v0: 2" in text and "equivalent-linear: 1 point(s)" in text
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["method"] == "equivalent-linear"
+        at = ds.sel(v0=0.002, speed_kmh=250.0).isel(alpha_deg=0)
+        ref = equivalent_linear_nmv(Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, 0.002)),
+                                    250.0, warn=False)
+        assert at.nmv.sel(point="C").item() == ref["C"].nmv
+        d = ref.info["equivalent_linear"]["dampers"]["ayd_rear_inner"]
+        assert at.c_eq.sel(damper_element="ayd_rear_inner").item() == d["c_eq"]
+    line = fails(capsys, ["sweep", *SPEED, *LAW, "v0=0.01,-0.01", "--out", out, "--jobs", "1"],
+                 "v0=-0.01 m/s is not allowed")
+    line = fails(capsys, ["sweep", *SPEED, *BUSY, "--method", "pade", "--out",
+                          str(tmp_path / "p.nc"), "--jobs", "1"], "--method pade")
+    assert "bilinear" in line and "--method exact" in line
+
+
+def test_sweep_refuses_a_bilinear_base_vehicle(capsys, tmp_path):
+    out = str(tmp_path / "s.nc")
     path = tmp_path / "coach.toml"
     Vehicle(damper=BlowOffDamper(1e7, 5e5, 5e4, 0.002)).to_file(path)
     fails(capsys, ["sweep", *SPEED, "--vehicle", str(path), "--out", out, "--jobs", "1"],

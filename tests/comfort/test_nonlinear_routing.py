@@ -179,7 +179,9 @@ def test_batched_grid_and_gradient_refuse_a_nonlinear_vehicle():
         assert f"not allowed in {where}" in msg and "bilinear" in msg and "evaluate" in msg
 
 
-def test_sweep_and_optima_refuse_a_nonlinear_damper():
+def test_sweep_and_optima_refuse_a_nonlinear_base_vehicle():
+    # the nonlinear law itself is accepted (damper=, tests/studies/test_sweep_nonlinear.py,
+    # test_optimum_nonlinear.py); a base vehicle carrying it is refused
     from ayd_ss.studies.design_optimum import optimal_design
     from ayd_ss.studies.optimum import optimal_damping
     from ayd_ss.studies.sweep import sweep
@@ -189,7 +191,6 @@ def test_sweep_and_optima_refuse_a_nonlinear_damper():
         # the grid would replace the base vehicle's damper by Maxwell(1e7, 5e5)
         "sweep (as the base vehicle": lambda: sweep([SPEED], vehicle=veh, jobs=1,
                                                      progress=False),
-        "sweep:": lambda: sweep([SPEED], damper=BUSY, jobs=1, progress=False),
         "optimal_damping": lambda: optimal_damping(1e7, speed_kmh=SPEED, params=veh),
         "optimal_design": lambda: optimal_design(speeds_kmh=SPEED, vehicle=veh),
     }

@@ -10,7 +10,7 @@ from ayd_ss.studies.optimum import optimal_damping, table3
 
 
 def _nmv(point, k, c, speed=300.0, alpha=10.0):
-    return getattr(nmv(speed, k=k, c=c, alpha_deg=alpha), point)
+    return nmv(speed, k=k, c=c, alpha_deg=alpha)[point].nmv
 
 
 @pytest.fixture(scope="module")
@@ -20,7 +20,7 @@ def table():
 
 def test_table_has_nine_rows_in_order(table):
     assert [(r.k, r.point) for r in table.rows] == [
-        (k, p) for k in (5e6, 1e7, 5e7) for p in ("center", "front", "rear")]
+        (k, p) for k in (5e6, 1e7, 5e7) for p in ("C", "B1", "B2")]
     assert all(isinstance(r.c, float) and isinstance(r.nmv, float) for r in table.rows)
 
 
@@ -43,22 +43,23 @@ def test_optimum_converged_to_one_percent_in_c(table):
 def test_reduction_is_against_the_vehicle_without_dampers(table):
     base = nmv(300.0, anti_yaw=False)
     for r in table.rows:
-        assert r.nmv_no_ayd == pytest.approx(getattr(base, r.point), rel=1e-12)
+        assert r.nmv_no_ayd == pytest.approx(base[r.point].nmv, rel=1e-12)
         assert r.reduction_percent == pytest.approx(
-            100 * (1 - r.nmv / getattr(base, r.point)), rel=1e-12)
+            100 * (1 - r.nmv / base[r.point].nmv), rel=1e-12)
 
 
 def test_trends_of_the_paper(table):
     # Section 6: a stiffer damper needs more damping and reaches a lower NMV.
-    for p in ("center", "front", "rear"):
+    for p in ("C", "B1", "B2"):
         rows = [r for r in table.rows if r.point == p]
         assert rows[0].c < rows[1].c < rows[2].c
         assert rows[0].nmv > rows[1].nmv > rows[2].nmv
 
 
 def test_single_call_matches_table(table):
-    opt = optimal_damping(1e7, point="rear")
-    row = next(r for r in table.rows if r.k == 1e7 and r.point == "rear")
+    opt = optimal_damping(1e7, point="rear")  # an alias: the result names the point B2
+    row = next(r for r in table.rows if r.k == 1e7 and r.point == "B2")
+    assert opt.point == "B2"
     assert opt.c == pytest.approx(row.c, rel=1e-9)
     # another operating point moves the optimum
     other = optimal_damping(1e7, point="rear", speed_kmh=200.0, alpha_deg=5.0)

@@ -89,7 +89,8 @@ def test_tables(report):
         rows = list(csv.DictReader(fh))
     assert len(rows) == 9
     assert {(float(r["k_N_per_m"]), r["point"]) for r in rows} == {
-        (k, p) for k in (5e6, 1e7, 5e7) for p in ("center", "front", "rear")}
+        (k, p) for k in (5e6, 1e7, 5e7) for p in ("C", "B1", "B2")}
+    assert {r["point_label"] for r in rows} == {"center", "front", "rear"}
     md = (out / "table3.md").read_text()
     assert sum(line.startswith("| ") and "e+0" in line for line in md.splitlines()) == 9
     with open(out / "eigenfrequencies.csv") as fh:

@@ -40,9 +40,9 @@ def _fmt_param(v) -> str:
 
 
 def _table3_rows(t3) -> list[tuple[str, ...]]:
-    from ...comfort.model import POINTS
+    from ...model.layout import POINTS
 
-    return [(f"{r.k:.0e}", f"{r.point} ({POINTS[r.point]})", f"{r.c:.3g}", f"{r.nmv:.3f}",
+    return [(f"{r.k:.0e}", f"{POINTS[r.point]} ({r.point})", f"{r.c:.3g}", f"{r.nmv:.3f}",
              f"{r.nmv_no_ayd:.3f}", f"{r.reduction_percent:.1f}") for r in t3.rows]
 
 
