@@ -21,7 +21,8 @@ otherwise :class:`~ayd_ss.ConvergenceError`.
 How far the answer can be trusted: the Gaussian assumption fails when the dashpot
 velocity spends much time beyond the knee, where the real response is not Gaussian (its
 kurtosis rises). :func:`estimated_error` gives the expected relative error of the
-weighted RMS, tabulated against ``sigma_v / v0`` from the nonlinear simulation
+weighted RMS, tabulated against ``sigma_v / v0`` and scaled with ``c2 / c1``
+(:data:`KNEE_EXPONENT`) from the nonlinear simulation
 (:func:`ayd_ss.comfort.simulate.simulate_nonlinear`); results whose estimate exceeds
 :data:`WARN_ERROR` carry :class:`EquivalentLinearWarning`.
 """
@@ -50,7 +51,7 @@ from ..model.vehicle import Vehicle
 from .model import ComfortModel, NMVResult, PointComfort, as_spectrum, comfort_class, nmv_from_rms
 from .plant import Plant, PointMap
 
-__all__ = ["TOLERANCE", "ANDERSON_MEMORY", "WARN_ERROR", "ERROR_TABLE",
+__all__ = ["TOLERANCE", "ANDERSON_MEMORY", "WARN_ERROR", "ERROR_TABLE", "KNEE_EXPONENT",
            "EquivalentLinearWarning", "DamperLinearisation", "Linearisation", "linearise",
            "equivalent_linear_nmv", "estimated_error", "accuracy_warning", "has_nonlinear"]
 
@@ -79,8 +80,18 @@ ERROR_TABLE = (
     (4.56, 0.053),
 )
 """Tabulated error of the Gaussian linearisation against ``sigma_v / v0`` for a law with
-``c2 / c1 = 0.1``; :func:`estimated_error` interpolates it and scales it by the size of
-the knee, ``(1 - c2/c1) / 0.9``."""
+``c2 / c1 = 0.1``; :func:`estimated_error` interpolates it and scales it to other laws by
+:data:`KNEE_EXPONENT`."""
+
+KNEE_EXPONENT = 6.0
+"""How the error scales with the size of a digressive knee: by ``((1 - c2/c1) / 0.9) **
+KNEE_EXPONENT``, fitted to the simulation of two more laws (same coach, speed, track and
+record; ``benchmarks/bench_nonlinear.py --simulate --ratio R --realisations 8 --duration
+100``): at ``c2/c1 = 0.3`` the linearisation reads low by 0.57 %, 1.19 % and 1.00 % at
+``sigma_v/v0`` = 1.40, 2.55 and 4.01 (0.21, 0.25 and 0.19 times the table), at ``c2/c1 =
+0.03`` by 4.71 %, 8.45 % and 8.68 % at 1.55, 2.98 and 4.82 (1.53, 1.59 and 1.64 times); the
+factor is 0.22 and 1.57 there. A linear scaling (the size of the knee) reads the error at
+0.3 about four times too high and at 0.03 a third too low."""
 
 
 class EquivalentLinearWarning(UserWarning):
@@ -101,10 +112,24 @@ def estimated_error(ratio: float, c1: float, c2: float) -> float:
     -------
     float
         Relative error (the linearisation reads low), from :data:`ERROR_TABLE`,
-        constant beyond its last entry, scaled by ``|1 - c2/c1| / 0.9``.
+        constant beyond its last entry, scaled by ``((1 - c2/c1) / 0.9) **
+        KNEE_EXPONENT`` for a digressive law (``c2 < c1``, measured from ``c2/c1`` = 0.03
+        to 0.3). A progressive law (``c2 > c1``) has not been measured: its factor is the
+        size of its knee, ``(c2/c1 - 1) / 0.9``, at most 1.5.
+
+    Examples
+    --------
+    >>> round(estimated_error(3.0, 5e5, 5e4), 3), round(estimated_error(3.0, 5e5, 1.5e5), 4)
+    (0.053, 0.0117)
+    >>> estimated_error(3.0, 5e5, 5e5)  # a linear law
+    0.0
     """
     x, y = np.array(ERROR_TABLE).T
-    knee = min(abs(1.0 - c2 / c1) / 0.9, 1.5)
+    r = c2 / c1
+    if r <= 1.0:
+        knee = ((1.0 - r) / 0.9) ** KNEE_EXPONENT
+    else:
+        knee = min((r - 1.0) / 0.9, 1.5)
     return float(np.interp(ratio, x, y)) * knee
 
 

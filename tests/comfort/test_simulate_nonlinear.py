@@ -151,6 +151,31 @@ def test_equivalent_linear_against_simulation(v0):
     assert ("warning" in el.info) == (info["estimated_error"] > 0.02)
 
 
+# two more laws than ERROR_TABLE's c2/c1 = 0.1, near the knee and far beyond it
+KNEE_CASES = [(0.3, 0.005), (0.3, 0.003), (0.03, 0.005), (0.03, 0.003)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("ratio, v0", KNEE_CASES)
+def test_error_estimate_of_other_knees_against_simulation(ratio, v0):
+    # the scaling of the estimate with c2/c1 (KNEE_EXPONENT), on other seeds than the
+    # benchmark it was fitted to. Tighter than the check of the table itself (2 standard
+    # errors + 1 point): the former linear scaling, |1 - c2/c1| / 0.9, misses it by about
+    # 3 points here (it reads 4.1 % where the simulation gives 1.2 % at c2/c1 = 0.3, and
+    # 5.7 % for 8.5 % at 0.03)
+    c1 = 5e5
+    veh = Vehicle(damper=BlowOffDamper(1e7, c1, ratio * c1, v0))
+    el = equivalent_linear_nmv(veh, SPEED, warn=False)
+    sim = simulate_nonlinear(veh, SPEED, realisations=32, duration_s=25.0, batch=32, seed=200,
+                             fs=400.0)
+    r = el.info["equivalent_linear"]["dampers"]["ayd_front_outer"]["sigma_v_over_v0"]
+    assert 1.2 < r < 4
+    actual = 1.0 - el["C"].rms / sim["C"].rms
+    est = estimated_error(r, c1, ratio * c1)
+    assert abs(actual - est) < 2 * sim["C"].rms_se / sim["C"].rms + 0.01
+    assert ("warning" in el.info) == (el.info["equivalent_linear"]["estimated_error"] > 0.02)
+
+
 def test_error_table_is_monotone_and_zero_at_zero():
     x, y = np.array(ERROR_TABLE).T
     assert y[0] == 0 and np.all(np.diff(x) > 0) and np.all(np.diff(y) >= 0)

@@ -35,6 +35,14 @@ How the work is cut
     cost to about half a second of work (:func:`chunk_layout`), so progress and
     checkpoints stay fine-grained with any method. A task returns plain arrays (texts
     as codes into a small table); the calling process takes them as they finish.
+Nonlinear dampers
+    A nonlinear law in the grid (``damper="bilinear"`` with its parameters, or a
+    :class:`~ayd_ss.dampers.BlowOffDamper` model) is linearised at every (vehicle, speed,
+    track) point by :func:`ayd_ss.comfort.equivalent_linear.linearise`, the route of
+    :func:`ayd_ss.evaluate`: each point is that call's result, with each damper's
+    ``c_eq`` and ``sigma_v`` and the estimated error as variables of the dataset (see
+    :func:`sweep`). A point costs 3 to 7 exact evaluations (6 ms on the development
+    machine, ``python benchmarks/bench_nonlinear.py --sweep``); tasks are sized for it.
 Memory
     Without ``out`` the result arrays are allocated once for the whole grid and each
     finished task is copied into them and dropped. With ``out`` a finished task goes to

@@ -189,7 +189,14 @@ def sweep(
         list of models (or ``None`` for no dampers), or a dict label -> model, gives a
         ``damper`` dimension; a model name (``"zener"``, ...) with ``damper_params``
         sweeps that model's own parameters: each list-valued parameter is a dimension
-        named after it.
+        named after it. A nonlinear law (:class:`~ayd_ss.dampers.BlowOffDamper`,
+        ``"bilinear"``; :class:`~ayd_ss.dampers.TableDamper`) is linearised at every
+        point (see Returns); its axes are its own parameters, e.g.
+        ``damper="bilinear", damper_params={"k_s": 1e7, "c1": 5e5, "c2": 5e4,
+        "v0": [0.002, 0.005, 0.01]}`` sweeps the blow-off velocity (a list for ``c1`` and
+        one for ``c2`` make two dimensions; :meth:`~ayd_ss.dampers.BlowOffDamper.
+        with_damping` gives the laws of one valve at several damping levels, for a list
+        or dict ``damper``).
     damper_params : dict, optional
         Parameters of the named ``damper`` (SI units); scalars are fixed.
     anti_yaw : bool
@@ -262,14 +269,30 @@ def sweep(
         ``bending``, ``bending_2``, ... as the carbody has them). In memory without
         ``out``; with ``out``, opened lazily from the file.
 
+        With a nonlinear damper in the grid, every (vehicle, speed, track) point is the
+        Gaussian equivalent linearisation of that vehicle there
+        (:func:`ayd_ss.comfort.equivalent_linear.linearise`, the route of
+        :func:`ayd_ss.evaluate`, whose result each point equals; the other indices and
+        the PSDs are those of the linearised vehicle, as :func:`ayd_ss.ride_index`
+        gives them). The dataset's ``method`` attribute is then ``"equivalent-linear"``
+        (``linear_method`` the method of the grid's linear dampers, if any) and it
+        holds ``c_eq`` (N s/m) and ``sigma_v`` (m/s), each damper's equivalent damping
+        and RMS dashpot velocity (dims as ``status`` plus ``damper_element``, the
+        nonlinear elements ``ayd_front_outer``, ...; NaN for a linear damper of the
+        grid), and ``estimated_error``, the estimated relative error of the weighted
+        RMS (:func:`~ayd_ss.comfort.equivalent_linear.estimated_error`); where it
+        exceeds its ``warn_threshold`` attribute (2 %), ``status`` is the warning
+        (``"warning: equivalent-linear result at sigma_v/v0 = ..."``). The modes
+        (``modal``) are those of the small-amplitude law.
+
     Raises
     ------
     ValueError
-        For bad grid values (one line naming the parameter); numerical failures of
-        single configurations are recorded in ``status`` instead. A nonlinear damper
-        (:class:`~ayd_ss.dampers.BlowOffDamper`, ...) in ``vehicle``, or in the grid when
-        ``nmv`` or ``psd_f_hz`` is asked, is refused: its linear model depends on the
-        speed and the track (:func:`ayd_ss.evaluate` linearises it at one of each).
+        For bad grid values (one line naming the parameter, a bad nonlinear law
+        included); numerical failures of single configurations (a linearisation that
+        does not converge among them) are recorded in ``status`` instead. A nonlinear
+        damper in ``vehicle`` is refused (the grid would replace it), and so is a
+        ``method`` other than ``"exact"`` with a nonlinear damper in the grid.
     KeyboardInterrupt
         Re-raised after finished tasks are on disk and the workers are stopped; re-run
         to resume.
