@@ -8,9 +8,10 @@ against the nonlinear simulation, the source of ``ERROR_TABLE``.
     python benchmarks/bench_nonlinear.py --sweep      # a sweep and an optimum (a minute)
 
 The accuracy lines print, beside the measured error ``EL/sim - 1``, the estimate of
-:func:`ayd_ss.comfort.equivalent_linear.estimated_error` for the same damper (``est %``):
-the estimate holds where ``-est - 2 se <= EL/sim - 1 <= 2 se`` (it reads low by about the
-estimate, within two Monte Carlo standard errors).
+:func:`ayd_ss.comfort.equivalent_linear.estimated_error` for the same damper (``est %``;
+the linearisation reads low by about that much): it holds where
+``|EL/sim - 1 + est| <= 2 se + 1 %`` (two Monte Carlo standard errors and a point, the
+criterion of the slow tests in ``tests/comfort/test_simulate_nonlinear.py``).
 """
 
 from __future__ import annotations
@@ -128,7 +129,7 @@ def accuracy(realisations: int, duration: float, c2_over_c1: float = 0.1,
         p = sim.points["C"]
         kurt = sim.dampers["ayd_front_outer"].kurtosis
         err, se = el["C"].rms / p.rms - 1, p.rms_se / p.rms
-        holds = -est - 2 * se <= err <= 2 * se
+        holds = abs(err + est) <= 2 * se + 0.01
         print(f"{v0:>7g} {d['sigma_v_over_v0']:>6.2f} {el['C'].rms:>8.4f} {p.rms:>8.4f} "
               f"{100 * se:>6.2f} {100 * err:>11.2f} {100 * est:>6.2f} {kurt:>5.2f} "
               f"{'yes' if holds else 'NO':>6}", flush=True)

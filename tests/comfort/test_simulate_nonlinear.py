@@ -159,10 +159,11 @@ KNEE_CASES = [(0.3, 0.005), (0.3, 0.003), (0.03, 0.005), (0.03, 0.003)]
 @pytest.mark.parametrize("ratio, v0", KNEE_CASES)
 def test_error_estimate_of_other_knees_against_simulation(ratio, v0):
     # the scaling of the estimate with c2/c1 (KNEE_EXPONENT), on other seeds than the
-    # benchmark it was fitted to. Tighter than the check of the table itself (2 standard
-    # errors + 1 point): the former linear scaling, |1 - c2/c1| / 0.9, misses it by about
-    # 3 points here (it reads 4.1 % where the simulation gives 1.2 % at c2/c1 = 0.3, and
-    # 5.7 % for 8.5 % at 0.03)
+    # benchmark it was fitted to, within 2 standard errors (about 1 % here) + 1 point:
+    # tighter than the check of the table itself. The former linear scaling of the table,
+    # |1 - c2/c1| / 0.9, fails it at c2/c1 = 0.03, v0 = 0.003 (5.7 % for a measured 9.5 %,
+    # 3.8 points off where 3.0 are allowed); at 0.3 this record's standard error cannot
+    # tell the two apart (the benchmark's 8 x 100 s at 1 kHz does)
     c1 = 5e5
     veh = Vehicle(damper=BlowOffDamper(1e7, c1, ratio * c1, v0))
     el = equivalent_linear_nmv(veh, SPEED, warn=False)
