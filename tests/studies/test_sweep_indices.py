@@ -81,3 +81,29 @@ def test_bad_index_is_one_line(index, msg):
     with pytest.raises(ValueError) as info:
         sweep(300.0, index=index, jobs=1)
     assert msg in str(info.value) and "\n" not in str(info.value)
+
+
+def test_a_failed_configuration_is_a_status_for_every_index(monkeypatch):
+    # Sperling's formula refuses non-finite RMS values: a failed configuration (NaN) must
+    # stay a NaN and a status, not stop the sweep when the dataset is assembled
+    import ayd_ss.studies.sweep.tasks as tasks
+    from ayd_ss.dampers import Zener
+
+    real = tasks.ComfortModel.variances
+
+    def fails_at_300(self, speed, *args, **kwargs):
+        if abs(speed * 3.6 - 300.0) < 1e-9:
+            raise ValueError("not physical")
+        return real(self, speed, *args, **kwargs)
+
+    def no_batch(self, *args, **kwargs):
+        raise ValueError("one by one")
+
+    monkeypatch.setattr(tasks.ComfortModel, "variances", fails_at_300)
+    monkeypatch.setattr(tasks.ComfortModel, "variances_batch", no_batch)
+    ds = sweep([120.0, 300.0], damper=Zener(1e7, 1e7, 5e5), index=["wz", "nmv", "iso2631"],
+               jobs=1, progress=False)
+    bad, good = ds.sel(speed_kmh=300.0), ds.sel(speed_kmh=120.0)
+    assert str(bad.status.item()) == "error: ValueError: not physical"
+    for name in ("wz", "nmv", "iso2631"):
+        assert bad[name].isnull().all() and good[name].notnull().all(), name

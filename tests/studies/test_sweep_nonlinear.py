@@ -181,3 +181,24 @@ def test_bad_laws_and_methods_are_one_line(kw, pattern):
     with pytest.raises(ValueError) as info:
         sweep([250.0], jobs=1, progress=False, **args)
     assert pattern in str(info.value) and "\n" not in str(info.value)
+
+
+def test_a_linearisation_that_fails_is_a_status_not_a_number(monkeypatch):
+    import ayd_ss.comfort.equivalent_linear as el
+    from ayd_ss._validation import ConvergenceError
+
+    real = el.linearise
+
+    def fails_at_250(vehicle, speed_kmh, *args, **kw):
+        if speed_kmh == 250.0:
+            raise ConvergenceError("equivalent linearisation did not converge in 40 iterations")
+        return real(vehicle, speed_kmh, *args, **kw)
+
+    monkeypatch.setattr(el, "linearise", fails_at_250)
+    ds = sweep(SPEEDS, damper=BlowOffDamper(K_S, C1, C2, 0.01), index=["nmv", "wz"], jobs=1,
+               progress=False)
+    bad, good = ds.sel(speed_kmh=250.0), ds.sel(speed_kmh=150.0)
+    assert str(bad.status.item()).startswith("error: ConvergenceError: equivalent linear")
+    for name in ("nmv", "rms", "wz", "rms_unweighted", "c_eq", "sigma_v", "estimated_error"):
+        assert bad[name].isnull().all() and good[name].notnull().all(), name
+    assert good.status.item() == "ok"

@@ -130,8 +130,13 @@ def _float_values(job: _Job, vw, vu, psd, lin=None) -> dict[str, tuple[np.ndarra
         for name in job.index:
             rms = np.sqrt(vw[:, job.weightings.index(_index_weighting(name, job.weighting))])
             rms_name = "rms" if name == "nmv" else f"rms_{name}"
-            values = RIDE_INDICES[name].from_rms(rms)  # the registry's formula, on arrays
-            out[name] = (np.asarray(values, dtype=float), ["point"])
+            # the registry's formula, on arrays; a failed point (NaN) stays NaN, as the
+            # formulas refuse non-finite values
+            values = np.full(rms.shape, np.nan)
+            ok = np.isfinite(rms)
+            if ok.any():
+                values[ok] = RIDE_INDICES[name].from_rms(rms[ok])
+            out[name] = (values, ["point"])
             out[rms_name] = (rms, ["point"])
         out["rms_unweighted"] = (np.sqrt(vu, out=vu), ["point"])  # vu is not used again
     if job.psd_f_hz:

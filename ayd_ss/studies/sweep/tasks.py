@@ -157,24 +157,27 @@ def _linearised(job: _Job, veh: Vehicle, s0: int, s1: int, res) -> None:
             try:
                 lin = linearise(veh, v_kmh, spec, weighting=job.weighting)
                 vw, vu = lin.variances
-                for iw, w in enumerate(job.weightings if job.nmv else ()):
-                    vw_w = vw if w == job.weighting else ComfortModel(
-                        lin.description, weighting=w).variances(kmh_to_ms(v_kmh), spec)[0]
-                    if not (_valid(vw_w) and _valid(vu)):
-                        raise ValueError(f"non-physical variances {vw_w}, {vu}")
-                    res["vw"][iw, it, js] = vw_w
-                if job.nmv:
-                    res["vu"][it, js] = vu
+                vws = [vw if w == job.weighting else ComfortModel(
+                       lin.description, weighting=w).variances(kmh_to_ms(v_kmh), spec)[0]
+                       for w in (job.weightings if job.nmv else ())]
+                if not all(_valid(x) for x in vws) or (job.nmv and not _valid(vu)):
+                    raise ValueError(f"non-physical variances {vws}, {vu}")
+                G = None
                 if nf:
                     model = ComfortModel(lin.description, weighting=job.weighting)
                     G = model.psd(np.asarray(job.psd_f_hz), kmh_to_ms(v_kmh), spec,
                                   weighted=job.psd_weighted)
                     if not np.all(np.isfinite(G)):
                         raise ValueError("the PSD is not finite")
-                    res["psd"][it, js] = G
-            except Exception as exc:  # a failed point is a result, not a crash
+            except Exception as exc:  # a failed point is a result (NaN), not a crash
                 res["status"][it, js] = "error: " + _one_line(exc)
                 continue
+            for iw, x in enumerate(vws):
+                res["vw"][iw, it, js] = x
+            if job.nmv:
+                res["vu"][it, js] = vu
+            if G is not None:
+                res["psd"][it, js] = G
             d = [lin.dampers.get(n) for n in job.elements]
             res["c_eq"][it, js] = [x.c_eq if x else np.nan for x in d]
             res["sigma_v"][it, js] = [x.sigma_v if x else np.nan for x in d]
