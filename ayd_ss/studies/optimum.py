@@ -351,7 +351,7 @@ def _optima(k, points, speed_kmh, alpha_deg, bounds, track, weighting, params, r
     for p in points:
         ip = _POINTS.index(p)
         c, f = _search(obj, ip, lo, hi, rtol, grid_points)
-        extra = {} if law is None else _nonlinear_optimum(obj, c)
+        extra = {"method": method} if law is None else _nonlinear_optimum(obj, c)
         out.append(OptimalDamping(c=c, nmv=f, k=k, point=p, speed_kmh=speed_kmh,
                                   alpha_deg=alpha_deg, track_A=getattr(spec, "A", None),
                                   nmv_no_ayd=float(base[ip]), evaluations=len(obj.cache),
