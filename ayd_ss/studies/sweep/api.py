@@ -189,7 +189,14 @@ def sweep(
         list of models (or ``None`` for no dampers), or a dict label -> model, gives a
         ``damper`` dimension; a model name (``"zener"``, ...) with ``damper_params``
         sweeps that model's own parameters: each list-valued parameter is a dimension
-        named after it.
+        named after it. A nonlinear law (:class:`~ayd_ss.dampers.BlowOffDamper`,
+        ``"bilinear"``; :class:`~ayd_ss.dampers.TableDamper`) is linearised at every
+        point (see Returns); its axes are its own parameters, e.g.
+        ``damper="bilinear", damper_params={"k_s": 1e7, "c1": 5e5, "c2": 5e4,
+        "v0": [0.002, 0.005, 0.01]}`` sweeps the blow-off velocity (a list for ``c1`` and
+        one for ``c2`` make two dimensions; :meth:`~ayd_ss.dampers.BlowOffDamper.
+        with_damping` gives the laws of one valve at several damping levels, for a list
+        or dict ``damper``).
     damper_params : dict, optional
         Parameters of the named ``damper`` (SI units); scalars are fixed.
     anti_yaw : bool
@@ -262,14 +269,30 @@ def sweep(
         ``bending``, ``bending_2``, ... as the carbody has them). In memory without
         ``out``; with ``out``, opened lazily from the file.
 
+        With a nonlinear damper in the grid, every (vehicle, speed, track) point is the
+        Gaussian equivalent linearisation of that vehicle there
+        (:func:`ayd_ss.comfort.equivalent_linear.linearise`, the route of
+        :func:`ayd_ss.evaluate`, whose result each point equals; the other indices and
+        the PSDs are those of the linearised vehicle, as :func:`ayd_ss.ride_index`
+        gives them). The dataset's ``method`` attribute is then ``"equivalent-linear"``
+        (``linear_method`` the method of the grid's linear dampers, if any) and it
+        holds ``c_eq`` (N s/m) and ``sigma_v`` (m/s), each damper's equivalent damping
+        and RMS dashpot velocity (dims as ``status`` plus ``damper_element``, the
+        nonlinear elements ``ayd_front_outer``, ...; NaN for a linear damper of the
+        grid), and ``estimated_error``, the estimated relative error of the weighted
+        RMS (:func:`~ayd_ss.comfort.equivalent_linear.estimated_error`); where it
+        exceeds its ``warn_threshold`` attribute (2 %), ``status`` is the warning
+        (``"warning: equivalent-linear result at sigma_v/v0 = ..."``). The modes
+        (``modal``) are those of the small-amplitude law.
+
     Raises
     ------
     ValueError
-        For bad grid values (one line naming the parameter); numerical failures of
-        single configurations are recorded in ``status`` instead. A nonlinear damper
-        (:class:`~ayd_ss.dampers.BlowOffDamper`, ...) in ``vehicle``, or in the grid when
-        ``nmv`` or ``psd_f_hz`` is asked, is refused: its linear model depends on the
-        speed and the track (:func:`ayd_ss.evaluate` linearises it at one of each).
+        For bad grid values (one line naming the parameter, a bad nonlinear law
+        included); numerical failures of single configurations (a linearisation that
+        does not converge among them) are recorded in ``status`` instead. A nonlinear
+        damper in ``vehicle`` is refused (the grid would replace it), and so is a
+        ``method`` other than ``"exact"`` with a nonlinear damper in the grid.
     KeyboardInterrupt
         Re-raised after finished tasks are on disk and the workers are stopped; re-run
         to resume.
@@ -296,22 +319,33 @@ def sweep(
     return run_sweep(spec, how)
 
 
-_NONLINEAR_INSTEAD = ("ayd_ss.evaluate(Vehicle(damper=...), speed_kmh) per speed and track "
-                      "(Gaussian equivalent linearisation), or ayd_ss.studies.blow_off_study"
-                      ".blow_off_study over the blow-off velocity")
+_NONLINEAR_INSTEAD = ("damper=<the law> (or damper='bilinear' with damper_params, whose "
+                      "list values are dimensions) and a base vehicle without it")
 
 
-def _refuse_nonlinear(base: Vehicle, plan, comfort: bool) -> None:
-    """A nonlinear damper in the base vehicle (which the grid's dampers would silently
-    replace) or, for comfort results, in the grid: one line naming it."""
+def _nonlinear_elements(base: Vehicle, plan, comfort: bool, method: str) -> tuple[str, ...]:
+    """The elements whose nonlinear laws the sweep linearises (empty: none, or no comfort
+    result asked: the modes take the small-amplitude law).
+
+    A nonlinear damper in the base vehicle, which the grid's dampers would silently
+    replace, is refused in one line; so is a method other than ``"exact"`` with a
+    nonlinear damper in the grid (the linearisation iterates on exact variances).
+    """
     from ...comfort.prepared import refuse_nonlinear
     from ...dampers import is_nonlinear
+    from ...dampers.nonlinear_dynamics import nonlinear_elements
 
     refuse_nonlinear(base, "sweep (as the base vehicle: the grid sets its damper)",
                      _NONLINEAR_INSTEAD)
-    bad = next((d for d, _ in plan.configs if is_nonlinear(d)), None) if comfort else None
-    if bad is not None:
-        refuse_nonlinear(dataclasses.replace(base, damper=bad), "sweep", _NONLINEAR_INSTEAD)
+    law = next((d for d, _ in plan.configs if is_nonlinear(d)), None) if comfort else None
+    if law is None:
+        return ()
+    if method != "exact":
+        raise ValueError(f"method={method!r} is not allowed with a nonlinear damper "
+                         f"({law.kind}): its Gaussian equivalent linearisation iterates on "
+                         "exact variances; expected method='exact'")
+    veh = dataclasses.replace(base, damper=law)
+    return tuple(nonlinear_elements(veh.description))
 
 
 def run_sweep(spec: SweepSpec, execution: Execution | None = None):
@@ -354,7 +388,7 @@ def run_sweep(spec: SweepSpec, execution: Execution | None = None):
         raise ValueError("nmv=False is not allowed without psd_f_hz or modal=True: expected "
                          "something to compute")
     base = _base_vehicle(spec.vehicle, spec.params)
-    _refuse_nonlinear(base, plan, spec.nmv or fgrid is not None)
+    elements = _nonlinear_elements(base, plan, spec.nmv or fgrid is not None, method)
     points = _point_info(base)
     from ...model.modal import carbody_modes
 
@@ -371,7 +405,8 @@ def run_sweep(spec: SweepSpec, execution: Execution | None = None):
     nveh = len(plan.configs)
     nsp = len(speeds)
     per_task, per_block = chunk_layout(
-        nveh, nsp, method=method if spec.nmv else "exact",
+        nveh, nsp, method="equivalent-linear" if elements else method if spec.nmv
+        else "exact",
         n_tracks=len(tracks) * (len(_job_weightings(index, weighting)) if spec.nmv else 1),
         n_psd=len(fgrid or ()), chunk_size=chunk_size, modal=bool(spec.modal),
         batched=bool(batched and spec.nmv and method == "exact" and plan.configs
@@ -381,7 +416,7 @@ def run_sweep(spec: SweepSpec, execution: Execution | None = None):
 
     job = _Job(base, tuple(p[0] for p in points), tuple(map(float, speeds)), tuple(tracks),
                method, weighting, bool(spec.nmv), fgrid, bool(spec.psd_weighted),
-               bool(spec.modal), index, modes, batched)
+               bool(spec.modal), index, modes, batched, elements)
     hash_src = json.dumps([SWEEP_FORMAT, __version__, _vehicle_key(base), points,
                            repr(dataclasses.replace(job, vehicle=None)), plan.key,
                            [(d, list(map(str, v))) for d, v in plan.vdims], track_dim],
@@ -450,7 +485,7 @@ def run_sweep(spec: SweepSpec, execution: Execution | None = None):
     for i in range(len(chunks)):
         if i not in done:
             results.fail(chunks[i], failed.get(i, "error: not computed"))
-    floats = _float_values(job, results.vw, results.vu, results.psd)
+    floats = _float_values(job, results.vw, results.vu, results.psd, results.lin)
     ds = _dataset(layout, results, floats)
     ds.attrs.update(attrs)
     return ds
