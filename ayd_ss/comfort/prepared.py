@@ -92,7 +92,23 @@ def weighting_modal(weighting: str):
     """The comfort filter ``(A, B, C, D)`` of ``weighting`` and its pole-residue form
     (:class:`~ayd_ss.comfort.kernel.WeightingPoles`, None if ill-conditioned); shared by
     every model, read-only."""
-    Aw, Bw, Cw, Dw = (np.array(x, dtype=float) for x in wab_matrices(weighting))
+    return weighting_form(wab_matrices(weighting))
+
+
+def weighting_form(matrices):
+    """``(A, B, C, D)`` of a strictly proper single-input weighting filter (read-only
+    copies) and its pole-residue form (None if its eigenvector matrix is ill-conditioned).
+
+    Parameters
+    ----------
+    matrices : tuple of array_like
+        ``(A, B, C, D)``.
+
+    Returns
+    -------
+    (tuple of ndarray, WeightingPoles or None)
+    """
+    Aw, Bw, Cw, Dw = (np.array(x, dtype=float) for x in matrices)
     if np.any(Dw != 0):
         raise ValueError("the comfort weighting must be strictly proper")
     mu, Vw = np.linalg.eig(Aw)
@@ -147,7 +163,9 @@ def prepare(plant: Plant, weighting: str, policy: Policy) -> PreparedPlant:
         damper, one line naming it: its linear model depends on the speed and the track,
         see :func:`refuse_nonlinear`); a Plant built from a nonlinear vehicle is the
         small-amplitude tangent of its dampers.
-    weighting : str
+    weighting : str or (str, tuple)
+        A name of :data:`~ayd_ss.weighting.filters.WEIGHTINGS`, or ``(name, (A, B, C, D))``
+        for another strictly proper weighting filter (e.g. the lateral ``Wd``).
     policy : Policy
 
     Returns
@@ -174,9 +192,13 @@ def prepare(plant: Plant, weighting: str, policy: Policy) -> PreparedPlant:
         refuse_nonlinear(plant, "prepare")
         raise ValueError(f"plant={plant!r} is not allowed: expected a Plant "
                          "(ayd_ss.comfort.plant.as_plant(vehicle))")
-    weighting = one_of("weighting", weighting, WEIGHTINGS)
+    if isinstance(weighting, tuple):  # (name, (A, B, C, D)): a weighting outside the registry
+        name, matrices = weighting
+        wab, wab_modal = weighting_form(matrices)
+    else:
+        name = one_of("weighting", weighting, WEIGHTINGS)
+        wab, wab_modal = weighting_modal(name)
     lam, V = np.linalg.eig(plant.A)
     check_stable(plant.A, "the vehicle", eigenvalues=lam)
-    wab, wab_modal = weighting_modal(weighting)
-    return PreparedPlant(plant, weighting, wab, plant_modal(plant, lam, V, wab_modal, policy),
+    return PreparedPlant(plant, name, wab, plant_modal(plant, lam, V, wab_modal, policy),
                          policy)

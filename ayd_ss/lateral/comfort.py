@@ -12,9 +12,11 @@ wheelsets", Utrecht 1989; as used throughout the vehicle-dynamics literature)::
 All four wheelsets see the same alignment, delayed by ``tau_j``. The variance of the
 Wd-weighted lateral carbody acceleration ``a_y`` at a point follows docs/model.md
 (#model-track, #model-delays)
-(``var = (1/pi) int_0^inf G |H|^2 d omega``), computed exactly with the delays (Gramian
-route, ``method="exact"``), through the Padé delays of :mod:`ayd_ss.excitation.delays`
-(``"pade"``), or by frequency integration (``"frequency"``).
+(``var = (1/pi) int_0^inf G |H|^2 d omega``): the lateral plant goes through the vertical
+model's variance methods (:data:`ayd_ss.comfort.methods.METHODS`), exactly with the delays
+(``method="exact"``, the closed-form kernel, Gramian + ``expm`` where it is refused),
+through the Padé delays of :mod:`ayd_ss.excitation.delays` (``"pade"``), or by frequency
+integration (``"frequency"``).
 
 Mean comfort, EN 12299 simplified method::
 
@@ -33,18 +35,16 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import solve_continuous_lyapunov
 
-from .._validation import check_stable, one_of, positive
-from ..comfort.plant import REFERENCE_POINTS, PointMap
-from ..comfort.robust import WeightedChain
+from .._validation import UnstableSystemError, check_stable, one_of, positive
+from ..comfort.plant import REFERENCE_POINTS, Plant, PointMap
 from ..excitation.delays import PadeSettings
 from ..excitation.track import TrackSpectrum
-from ..weighting.wd import wd_matrices, wd_response
+from ..weighting.wd import wd_matrices
 from .model import POINTS, LateralVehicle
 from .parameters import LateralParameters
 
-__all__ = ["LATERAL_TRACK_QUALITY", "lateral_spectrum", "lateral_variances",
+__all__ = ["LATERAL_TRACK_QUALITY", "lateral_spectrum", "lateral_plant", "lateral_variances",
            "LateralComfort", "lateral_comfort", "Z95"]
 
 LATERAL_TRACK_QUALITY = {"low": 6.125e-7, "high": 2.119e-7}
@@ -70,23 +70,51 @@ def lateral_spectrum(track: str | float | TrackSpectrum = "low") -> TrackSpectru
     return TrackSpectrum(A=positive("track", track, "rad m"), name="alignment")
 
 
-def _chain(veh: LateralVehicle, speed: float, spec: TrackSpectrum) -> WeightedChain:
-    """The robust chain (one shaping-filter copy per wheelset, any number of wheelsets)
-    driven by the alignment ``eta`` only (the rate is not an input of the lateral model),
-    Wd per point."""
-    Av, Bv, Cv, Dv = veh.matrices(speed)
-    if np.any(Dv[:len(POINTS)]):
+def lateral_plant(vehicle: LateralVehicle, speed: float) -> Plant:
+    """The lateral model at ``speed`` as a :class:`~ayd_ss.comfort.plant.Plant`.
+
+    Its inputs are the alignments ``y_j`` of the wheelsets (in the plant's ``z_j`` slots; the
+    model has no rate input, so the ``z_dot_j`` columns are zero) and its outputs the
+    lateral carbody accelerations at C, B1, B2. Any number of wheelsets.
+
+    Parameters
+    ----------
+    vehicle : LateralVehicle
+    speed : float
+        m/s (the creep forces depend on it).
+
+    Returns
+    -------
+    Plant
+    """
+    A, B, C, D = vehicle.matrices(speed)
+    npt, nw = len(POINTS), B.shape[1]
+    if np.any(D[:npt]):
         raise AssertionError("carbody acceleration has a direct feed-through")  # by design
-    Af, Bf, Cf, _ = spec.shaping_matrices(speed)
-    Aw, Bw, Cw, _ = wd_matrices()
-    return WeightedChain(Av, Bv, Cv, Dv, (Af, Bf, np.atleast_2d(Cf)[0:1]), (Aw, Bw, Cw),
-                         veh.params.delays(speed))
+    Bz = np.zeros((A.shape[0], 2 * nw))
+    Bz[:, :nw] = B
+    Dz = np.zeros((npt, 2 * nw))
+    x = np.array(vehicle.params.wheelset_positions, dtype=float)
+    return Plant(_ro(A), _ro(Bz), _ro(C[:npt].copy()), _ro(Dz), POINTS,
+                 tuple(f"w{j + 1}" for j in range(nw)), _ro(x[0] - x),
+                 tuple(vehicle.state_names))
+
+
+def _ro(a: np.ndarray) -> np.ndarray:
+    a = np.asarray(a, dtype=float)
+    a.flags.writeable = False
+    return a
 
 
 def lateral_variances(vehicle: LateralVehicle, speed: float,
                       track: str | float | TrackSpectrum = "low", *, method: str = "exact",
                       pade: PadeSettings | None = None) -> dict[str, tuple[float, float]]:
     """Variances of the lateral carbody acceleration at C, B1, B2.
+
+    The lateral plant (:func:`lateral_plant`) with the ``Wd`` weighting goes through the
+    variance methods of the vertical model (:data:`ayd_ss.comfort.methods.METHODS`): the
+    exact delays by the closed-form kernel (Gramian + ``expm`` where it is refused), Padé
+    delays, or frequency integration.
 
     Parameters
     ----------
@@ -110,70 +138,22 @@ def lateral_variances(vehicle: LateralVehicle, speed: float,
     UnstableSystemError
         Above the critical speed (the variance is infinite).
     """
+    from ..comfort.methods import METHODS
+    from ..comfort.prepared import prepare
+    from ..options import get_options
+
     speed = positive("speed", speed, "m/s")
-    method = one_of("method", method, ("exact", "pade", "frequency"))
+    method = one_of("method", method, METHODS)
     spec = lateral_spectrum(track)
-    check_stable(vehicle.matrices(speed)[0], f"the lateral model at {speed * 3.6:g} km/h")
-    taus = vehicle.params.delays(speed)
-    if method == "exact":
-        ch = _chain(vehicle, speed, spec)
-        out = {name: (ch.weighted(p), ch.unweighted(p)) for p, name in enumerate(POINTS)}
-    elif method == "pade":
-        out = _pade_variances(vehicle, speed, spec, pade or PadeSettings())
-    else:
-        out = _frequency_variances(vehicle, speed, spec, taus)
-    return PointMap(out)
-
-
-def _pade_variances(vehicle, speed, spec, pade):
-    sys = vehicle._track_system(speed, pade)
-    At, Bt, Ct = (np.asarray(m) for m in (sys.A, sys.B, sys.C))
-    Af, Bf, Cf, _ = spec.shaping_matrices(speed)
-    Aw, Bw, Cw, _ = wd_matrices()
-    nt, nf, nw = At.shape[0], Af.shape[0], Aw.shape[0]
-    out = {}
-    for p, name in enumerate(POINTS):
-        n = nt + nf + nw
-        A = np.zeros((n, n))
-        A[:nt, :nt] = At
-        A[:nt, nt:nt + nf] = Bt @ Cf  # eta, eta_dot from the filter
-        A[nt:nt + nf, nt:nt + nf] = Af
-        A[nt + nf:, :nt] = Bw @ Ct[p:p + 1]
-        A[nt + nf:, nt + nf:] = Aw
-        B = np.zeros(n)
-        B[nt:nt + nf] = Bf[:, 0]
-        cw = np.zeros(n)
-        cw[nt + nf:] = Cw[0]
-        cu = np.zeros(n)
-        cu[:nt] = Ct[p]
-        res = []
-        for c in (cw, cu):
-            P = solve_continuous_lyapunov(A, -np.outer(B, B))
-            res.append(float(c @ (0.5 * (P + P.T)) @ c))
-        out[name] = tuple(res)
-    return out
-
-
-def _frequency_variances(vehicle, speed, spec, taus, n: int = 8000):
-    A, B, C, _ = vehicle.matrices(speed)
-    lam = np.linalg.eigvals(A)
-    wmax = max(2 * math.pi * 200.0, 20 * float(np.max(np.abs(lam.imag))))
-    w = np.concatenate([np.linspace(1e-4, 2 * math.pi * 30, n), np.linspace(
-        2 * math.pi * 30, wmax, n // 4)[1:]])
-    G = spec.temporal_psd(w, speed)
-    wd2 = np.abs(wd_response(w / (2 * math.pi))) ** 2
-    phase = np.exp(-1j * np.outer(w, taus))  # (nw, 4)
-    I = np.eye(A.shape[0])
-    H = np.empty((w.size, len(POINTS)), complex)
-    for i, wi in enumerate(w):
-        X = np.linalg.solve(1j * wi * I - A, B)  # (nx, 4)
-        H[i] = (C[:len(POINTS)] @ X) @ phase[i]
-    out = {}
-    for p, name in enumerate(POINTS):
-        h2 = np.abs(H[:, p]) ** 2 * G
-        out[name] = (float(np.trapezoid(h2 * wd2, w) / math.pi),
-                     float(np.trapezoid(h2, w) / math.pi))
-    return out
+    plant = lateral_plant(vehicle, speed)
+    check_stable(plant.A, f"the lateral model at {speed * 3.6:g} km/h")
+    prepared = prepare(plant, ("wd", wd_matrices()), get_options())
+    vw, vu = METHODS[method].function(prepared, np.array([speed]), spec, pade=pade)
+    if not np.all(np.isfinite(vw) & (vw > 0) & np.isfinite(vu) & (vu > 0)):
+        raise UnstableSystemError(f"method {method!r} gave non-physical lateral variances "
+                                  f"{vw.tolist()}, {vu.tolist()} at {speed * 3.6:g} km/h")
+    return PointMap({name: (float(vw[0, p]), float(vu[0, p]))
+                     for p, name in enumerate(POINTS)})
 
 
 @dataclass(frozen=True)

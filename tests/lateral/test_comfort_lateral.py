@@ -71,3 +71,31 @@ def test_nmv_combination():
     assert r.nmv_z == pytest.approx(nmv(200.0).front, rel=1e-12)
     assert r.nmv == pytest.approx(math.hypot(r.nmv_y, r.nmv_z), rel=1e-12)
     assert r.nmv_y == pytest.approx(6 * Z95 * r.a_yw)
+
+
+def test_lateral_goes_through_the_method_registry_and_the_kernel(monkeypatch):
+    """The lateral plant takes the vertical model's methods: its exact variance is the
+    closed-form kernel's (a stack of one), equal to the Gramian route of the same plant and
+    to adaptive frequency integration (independent methods) to 1e-9."""
+    from ayd_ss.comfort import kernel
+    from ayd_ss.comfort.methods.exact import gramian_variances
+    from ayd_ss.comfort.prepared import prepare
+    from ayd_ss.lateral.comfort import lateral_plant
+    from ayd_ss.options import get_options
+    from ayd_ss.weighting.wd import wd_matrices
+
+    calls = []
+    real = kernel._delayed_variances
+    monkeypatch.setattr(kernel, "_delayed_variances",
+                        lambda st, sp: calls.append(st.rho_h.shape) or real(st, sp))
+    veh = LateralVehicle()
+    v = 160.0 / 3.6
+    ex = lateral_variances(veh, v, method="exact")
+    assert calls and calls[0][0] == 1 and calls[0][2] == 4  # one plant, four wheelsets
+    plant = lateral_plant(veh, v)
+    prepared = prepare(plant, ("wd", wd_matrices()), get_options())
+    gw, gu = gramian_variances(prepared, v, lateral_spectrum("low"), plant.delays(v))
+    fr = lateral_variances(veh, v, method="frequency")
+    for j, p in enumerate(("C", "B1", "B2")):
+        np.testing.assert_allclose(ex[p], (gw[j], gu[j]), rtol=1e-9)
+        np.testing.assert_allclose(ex[p], fr[p], rtol=1e-9)

@@ -29,8 +29,7 @@ from ..._validation import NumericalAccuracyError, NumericalAccuracyWarning
 from ...options import DEFAULT_POLICY
 from .. import closed_form as _cf
 from ..caches import byte_bounded
-from ..kernel import SpeedParts, delayed_variances, plant_modal, speed_parts
-from ..prepared import weighting_modal
+from ..kernel import SpeedParts, delayed_variances, plant_modal, speed_parts, weighting_poles
 from ..robust import WeightedChain
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -64,19 +63,22 @@ def _coefficients(spectrum, speeds: np.ndarray):
 
 
 @byte_bounded(SPEED_PARTS_BYTES)
-def _speed_parts(key: bytes, ns: int, weighting: str, policy) -> SpeedParts:
-    """:func:`~ayd_ss.comfort.kernel.speed_parts` of the speeds, filter coefficients and
-    distances concatenated in ``key`` (cached, bounded in bytes: a damper sweep repeats
-    its speeds)."""
+def _speed_parts(key: bytes, ns: int, nmu: int, policy) -> SpeedParts:
+    """:func:`~ayd_ss.comfort.kernel.speed_parts` of the speeds, filter coefficients,
+    weighting poles and residues and distances concatenated in ``key`` (cached, bounded in
+    bytes: a damper sweep repeats its speeds)."""
     x = np.frombuffer(key, float)
     sp, g, a1, a2 = (x[i * ns:(i + 1) * ns].reshape(1, ns) for i in range(4))
-    return speed_parts(sp, g, a1, a2, x[4 * ns:], (weighting_modal(weighting)[1],), policy)
+    w = x[4 * ns:4 * ns + 4 * nmu].view(complex)
+    wab = weighting_poles(w[:nmu], w[nmu:])
+    return speed_parts(sp, g, a1, a2, x[4 * ns + 4 * nmu:], (wab,), policy)
 
 
 def _parts(prepared: PreparedPlant, speeds, g, a1, a2, distances) -> SpeedParts:
+    w = prepared.modal.weightings[0]
     key = np.concatenate([speeds.ravel(), g.ravel(), a1.ravel(), a2.ravel(),
-                          distances]).tobytes()
-    return _speed_parts(key, g.shape[1], prepared.weighting, prepared.policy)
+                          np.concatenate([w.mu, w.rw]).view(float), distances]).tobytes()
+    return _speed_parts(key, g.shape[1], len(w.mu), prepared.policy)
 
 
 def closed_form_ok(prepared: PreparedPlant, a1, a2) -> np.ndarray:
@@ -124,8 +126,8 @@ def closed_form_variances(prepared: PreparedPlant, speed: float, spectrum, taus)
         w, u, ok = _closed(prepared, np.array([[float(speed)]]), g, a1, a2, plant.distances)
     else:  # other delays: the delays as distances at unit speed, in their own modal form
         lam, V = np.linalg.eig(plant.A)
-        modal = plant_modal(plant, lam, V, weighting_modal(prepared.weighting)[1],
-                            prepared.policy, distances=taus)
+        modal = plant_modal(plant, lam, V, prepared.modal.weightings[0], prepared.policy,
+                            distances=taus)
         w, u, ok = _closed(prepared, np.ones((1, 1)), g, a1, a2, taus, modal)
     return (w[0], u[0]) if ok[0] else None
 
