@@ -43,6 +43,11 @@ import scipy.linalg as sla
 from ..options import Policy
 from . import closed_form as _cf
 
+SMALL = 64
+"""Up to this many (plant, speed) pairs the kernel evaluates the delay exponentials and the
+receptances at the track poles directly, in a few large operations; above it, by
+products of exponentials and in real arithmetic (fewer operations per pair)."""
+
 __all__ = ["ModalStack", "SpeedParts", "WeightingPoles", "weighting_poles", "stack_eig",
            "modal_stack", "stack_modal", "plant_modal",
            "speed_parts", "delayed_variances", "correlation_terms"]
@@ -581,30 +586,41 @@ def _delayed_variances(stack: ModalStack, sp: SpeedParts):
     l2s = (lam_h * lam_h)[:, None, :]
     g2, a12, a22 = sp.squares
     c_v = g2 * om_v[:, None, :] / ((a12 - l2s) * (a22 - l2s))  # (b, s, nh)
-    X_v = np.empty((nb, ns, K, nh), dtype=complex)
-    for kk, how in enumerate(plan):  # exp(lam u_k / V), by products where possible
-        if how is None:
-            X_v[:, :, kk] = 1.0
-        elif how == ():
-            arg = sp.tau[:, :, kk, None] * lam_h[:, None, :]
-            e = np.exp(arg)
-            # below exp(-clip) a term is 0 to any accuracy that matters (the diagonal
-            # terms have factor 1); zeroing it keeps the products out of the subnormal
-            # range, where the arithmetic is about 100x slower
-            e[arg.real < -clip] = 0.0
-            X_v[:, :, kk] = e
-        else:
-            np.multiply(X_v[:, :, how[0]], X_v[:, :, how[1]], out=X_v[:, :, kk])
+    small = nb * ns <= SMALL
+    if small:  # a few plants and speeds: fewer, larger array operations
+        arg = sp.tau[..., None] * lam_h[:, None, None, :]  # (b, s, K, nh)
+        X_v = np.exp(arg)
+        X_v[arg.real < -clip] = 0.0
+    else:  # exp(lam u_k / V) by products where possible (fewer exponentials)
+        X_v = np.empty((nb, ns, K, nh), dtype=complex)
+        for kk, how in enumerate(plan):
+            if how is None:
+                X_v[:, :, kk] = 1.0
+            elif how == ():
+                arg = sp.tau[:, :, kk, None] * lam_h[:, None, :]
+                e = np.exp(arg)
+                # below exp(-clip) a term is 0 to any accuracy that matters (the diagonal
+                # terms have factor 1); zeroing it keeps the products out of the subnormal
+                # range, where the arithmetic is about 100x slower
+                e[arg.real < -clip] = 0.0
+                X_v[:, :, kk] = e
+            else:
+                np.multiply(X_v[:, :, how[0]], X_v[:, :, how[1]], out=X_v[:, :, kk])
     X_v *= c_v[:, :, None, :]
     out = (X_v.reshape(nb, ns, K * nh) @ stack.q_vehicle).real  # (b, s, r)
     # the receptances at the track poles -a and at +a (real points) at every speed: one
-    # pole of each conjugate pair counts twice (real parts), in real arithmetic
-    x = sp.sr.reshape(bs, 1, -1) - lam_h.real[:, :, None]  # (b, nh, 4 s)
-    y = lam_h.imag[:, :, None]
-    den = om_v[:, :, None] / (x * x + y * y)
+    # pole of each conjugate pair counts twice (real parts)
     rh = rho_h.reshape(nb, npt * nw, nh)
-    Vr = (stack.d.reshape(nb, -1, 1) + np.ascontiguousarray(rh.real) @ (x * den)
-          - np.ascontiguousarray(rh.imag) @ (y * den)).reshape(nb, npt, nw, ns, 4)
+    if small:
+        Vr = ((rh * om_v[:, None, :]) @ (1.0 / (sp.sr.reshape(bs, 1, -1)
+                                                - lam_h[:, :, None]))).real
+        Vr = (Vr + stack.d.reshape(nb, -1, 1)).reshape(nb, npt, nw, ns, 4)
+    else:  # in real arithmetic
+        x = sp.sr.reshape(bs, 1, -1) - lam_h.real[:, :, None]  # (b, nh, 4 s)
+        y = lam_h.imag[:, :, None]
+        den = om_v[:, :, None] / (x * x + y * y)
+        Vr = (stack.d.reshape(nb, -1, 1) + np.ascontiguousarray(rh.real) @ (x * den)
+              - np.ascontiguousarray(rh.imag) @ (y * den)).reshape(nb, npt, nw, ns, 4)
     # S_a = sum_jl F_j(+a) ex_a[j, l] F_l(-a) per track pole a: the weightings only scale it
     if shared:  # (s, 4, j, b p): one small product per speed
         F = np.ascontiguousarray(Vr.transpose(3, 4, 2, 0, 1)).reshape(ns, 4, nw, nb * npt)
