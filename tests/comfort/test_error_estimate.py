@@ -129,3 +129,35 @@ def test_accuracy_limit_is_validated(value):
 
 def test_infinite_limit_turns_the_refusal_off():
     assert Policy(accuracy_limit=math.inf).accuracy_limit == math.inf
+
+
+def test_batched_paths_apply_the_same_estimate_and_tolerance():
+    """nmv_many and the grid judge each configuration by the exact method's own estimate,
+    with the tolerance in force: a result within a factor 10 of it is returned with one
+    warning (within its estimate of frequency integration), one above it is refused naming the configuration (nmv_many)
+    or recorded as an error (grid), as nmv refuses it."""
+    import numpy as np
+
+    from ayd_ss import NumericalAccuracyWarning, nmv, nmv_many
+    from ayd_ss.comfort.grid import grid_variances
+
+    k, c, a, v = 1e8, 0.5, 10.0, 250.0  # a fast Maxwell relaxation (k/c = 2e8 1/s)
+    est = ComfortModel(Vehicle.from_paper(k, c, a)).prepared.modal.error[0]
+    assert 1e-9 < est < 1e-4
+    with set_options(accuracy_limit=2 * est):
+        with pytest.warns(NumericalAccuracyWarning, match="1 of 2 configuration"):
+            many = nmv_many(v, k=[k, 1e7], c=[c, 5e5], alpha_deg=a)
+        with pytest.warns(NumericalAccuracyWarning):
+            one = nmv(v, k=k, c=c, alpha_deg=a)
+    # both within their estimate of frequency integration (an independent route)
+    ref = nmv(v, k=k, c=c, alpha_deg=a, method="frequency").points["C"].nmv
+    assert many[0, 0] == pytest.approx(ref, rel=est)
+    assert one.points["C"].nmv == pytest.approx(ref, rel=est)
+    with set_options(accuracy_limit=est / 2):
+        with pytest.raises(NumericalAccuracyError, match=r"k=1e\+08, c=0.5"):
+            nmv_many(v, k=[1e7, k], c=[5e5, c], alpha_deg=a)
+        with pytest.raises(NumericalAccuracyError):
+            nmv(v, k=k, c=c, alpha_deg=a)
+        g = grid_variances(None, [v / 3.6], [1e7, k], [5e5, c], np.radians([a, a]))
+    assert g.status[0, 0] == "ok" and g.status[1, 0].startswith("error: ")
+    assert "error estimate" in g.status[1, 0] and np.isnan(g.weighted[0, 1, 0]).all()
