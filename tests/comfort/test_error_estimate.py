@@ -134,8 +134,9 @@ def test_infinite_limit_turns_the_refusal_off():
 def test_batched_paths_apply_the_same_estimate_and_tolerance():
     """nmv_many and the grid judge each configuration by the exact method's own estimate,
     with the tolerance in force: a result within a factor 10 of it is returned with one
-    warning (within its estimate of frequency integration), one above it is refused naming the configuration (nmv_many)
-    or recorded as an error (grid), as nmv refuses it."""
+    warning (within its estimate of frequency integration), one above it is refused
+    naming the configuration (nmv_many) or recorded as an error (grid), as nmv refuses
+    it."""
     import numpy as np
 
     from ayd_ss import NumericalAccuracyWarning, nmv, nmv_many
