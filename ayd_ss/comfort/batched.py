@@ -61,7 +61,7 @@ import numpy as np
 
 from .._deprecation import renamed_keywords
 from .._threads import one_blas_thread
-from .._units import MAX_SPEED_MS
+from .._units import kmh_to_ms, speeds_kmh_to_ms
 from .._validation import NumericalAccuracyError, NumericalAccuracyWarning, positive_int
 from ..dampers import Maxwell
 from ..options import DEFAULT_POLICY, get_options
@@ -170,6 +170,17 @@ def _index(index: str):
                          f"{', '.join(map(repr, reg))}")
     ix = reg[index]
     return ix.weighting, np.vectorize(ix.from_rms, otypes=[float])
+
+
+def _speeds_kmh(speed_kmh) -> np.ndarray:
+    """Speeds of any shape in km/h, by the one speed check of the public edge
+    (:func:`ayd_ss._units.kmh_to_ms`, :func:`~ayd_ss._units.speeds_kmh_to_ms`)."""
+    if np.ndim(speed_kmh) == 0:
+        kmh_to_ms(speed_kmh)
+        return np.asarray(float(speed_kmh))
+    x = np.asarray(speed_kmh, dtype=float)
+    speeds_kmh_to_ms(x.ravel(), "speed_kmh")
+    return x
 
 
 def _checked(name, x, lo, hi, lo_open, what):
@@ -402,8 +413,7 @@ def nmv_many_result(
     if weighting not in WEIGHTINGS:  # pragma: no cover - registry consistency
         raise ValueError(f"index {index!r} needs weighting {weighting!r}, not available")
     jobs = positive_int("jobs", jobs)
-    sp = _checked("speed_kmh", speed_kmh, 0.0, MAX_SPEED_MS * 3.6 * (1 + 1e-12), True,
-                  "finite speeds in (0, 600] km/h")
+    sp = _speeds_kmh(speed_kmh)
     kk = _checked("k", k, 0.0, math.inf, True, "finite values > 0 (N/m)")
     cc = _checked("c", c, 0.0, math.inf, True, "finite values > 0 (N s/m)")
     al = _checked("alpha_deg", alpha_deg, 0.0, 90.0, False, "angles in [0, 90] deg")

@@ -29,7 +29,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .._units import MAX_SPEED_MS, kmh_to_ms, speed_ms
+from .._units import kmh_to_ms, speed_ms, speeds_ms
 from .._validation import (
     UnstableSystemError,
     one_of,
@@ -289,14 +289,7 @@ _wab_modal = weighting_modal  # the earlier private name, used across the packag
 
 
 def _speeds(speeds_m_s) -> np.ndarray:
-    sp = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
-    if sp.ndim != 1 or not np.all(np.isfinite(sp)) or np.any(sp <= 0) or sp.max() > MAX_SPEED_MS:
-        flat = sp.ravel()
-        bad = flat[~(np.isfinite(flat) & (flat > 0) & (flat <= MAX_SPEED_MS))]
-        shown = bad[0] if bad.size else sp.shape
-        raise ValueError(f"speeds_m_s={shown!r} is not allowed: expected a 1-D array of "
-                         "finite speeds in (0, 166.7] m/s (600 km/h)")
-    return sp
+    return speeds_ms(speeds_m_s, "speeds_m_s")  # the one check of speeds in m/s
 
 
 class ComfortModel:

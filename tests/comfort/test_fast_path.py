@@ -126,7 +126,7 @@ def test_track_pole_on_a_vehicle_pole_falls_back_for_that_speed_only():
 
 @pytest.mark.parametrize("speeds", [[10.0, -1.0], [np.nan], [[10.0, 20.0]], [0.0]])
 def test_bad_speeds_are_refused_in_one_line(speeds):
-    with pytest.raises(ValueError, match=r"^speeds_m_s=[^\n]*$"):
+    with pytest.raises(ValueError, match=r"^speeds_m_s(\[\d+\])?(=| has shape)[^\n]*$"):
         ComfortModel(Vehicle()).variances_batch(speeds)
 
 

@@ -36,3 +36,24 @@ def test_cli_sweep_refuses_700_kmh_in_one_line(tmp_path, capsys):
     lines = capsys.readouterr().err.strip().splitlines()
     assert len(lines) == 1 and "--speed=700" in lines[0] and "(0, 600] km/h" in lines[0], lines
     assert not (tmp_path / "x.nc").exists()
+
+
+@pytest.mark.parametrize("entry", ["nmv", "nmv_many", "nmv_many_array", "lateral", "ride_index"])
+def test_every_speed_entry_gives_the_one_message(entry):
+    """nmv, nmv_many (scalar and array speeds), the lateral system and ride_index refuse
+    700 km/h with the same one-line message of ayd_ss._units."""
+    import numpy as np
+
+    from ayd_ss import nmv, nmv_many, ride_index
+    from ayd_ss.lateral import LateralVehicle
+
+    calls = {
+        "nmv": lambda: nmv(700.0),
+        "nmv_many": lambda: nmv_many(700.0, k=[1e7, 2e7]),
+        "nmv_many_array": lambda: nmv_many(np.array([[100.0], [700.0]]), k=[1e7, 2e7]),
+        "lateral": lambda: LateralVehicle().system(speed_kmh=700.0),
+        "ride_index": lambda: ride_index(700.0),
+    }
+    with pytest.raises(ValueError, match=r"^speed_kmh(\[\d\])?=700(\.0)? " + re.escape(MESSAGE)
+                       + "$"):
+        calls[entry]()
