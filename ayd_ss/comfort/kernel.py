@@ -129,6 +129,8 @@ class ModalStack:
         The paths' poles for :func:`~ayd_ss.comfort.closed_form.track_ok`: ``lam_h`` and
         the weightings'.
     policy : Policy
+    usable : ndarray of bool (b,)
+        ``accepted`` and an error estimate within ``policy.accuracy_limit``.
     """
 
     lam: np.ndarray
@@ -145,6 +147,12 @@ class ModalStack:
     terms: tuple
     poles: np.ndarray
     policy: Policy
+    usable: np.ndarray = None  # accepted and error <= policy.accuracy_limit (b,)
+
+    def __post_init__(self) -> None:
+        if self.usable is None:
+            object.__setattr__(self, "usable", self.accepted
+                               & (self.error <= self.policy.accuracy_limit))
 
     @property
     def npoints(self) -> int:
@@ -622,7 +630,8 @@ def _delayed_variances(stack: ModalStack, sp: SpeedParts):
         Vr = (stack.d.reshape(nb, -1, 1) + np.ascontiguousarray(rh.real) @ (x * den)
               - np.ascontiguousarray(rh.imag) @ (y * den)).reshape(nb, npt, nw, ns, 4)
     # S_a = sum_jl F_j(+a) ex_a[j, l] F_l(-a) per track pole a: the weightings only scale it
-    if shared:  # (s, 4, j, b p): one small product per speed
+    wide = shared and nb > 1  # one set of speeds for many plants: products over the stack
+    if wide:  # (s, 4, j, b p): one small product per speed
         F = np.ascontiguousarray(Vr.transpose(3, 4, 2, 0, 1)).reshape(ns, 4, nw, nb * npt)
         S = (F[:, 2:] * (sp.ex_m[0] @ F[:, :2])).sum(axis=2)  # (s, 2, b p)
         S = S.reshape(ns, 2, nb, npt).transpose(2, 0, 1, 3)  # (b, s, 2, p)
@@ -633,13 +642,13 @@ def _delayed_variances(stack: ModalStack, sp: SpeedParts):
     weighted = np.empty((nwt, nb, ns, npt))
     for i, (q_mu, (X_m, wfac)) in enumerate(zip(stack.q_weighting, sp.weightings)):
         wv = out[:, :, i * npt:(i + 1) * npt]
-        if shared:  # one product for the whole stack: X_m is the same for every plant
+        if wide:  # one product for the whole stack: X_m is the same for every plant
             Qm = q_mu.reshape(nb, K * len(stack.weightings[i].mu_h), npt)
             wv += (X_m[0] @ Qm.transpose(1, 0, 2).reshape(Qm.shape[1], -1)
                    ).real.reshape(ns, nb, npt).transpose(1, 0, 2)
         else:
             wv += (X_m @ q_mu).real
-        f = wfac[0][None, :, :, None] if shared else wfac[..., None]
+        f = wfac[..., None]  # (bs, s, 2, 1)
         wv += (S * f).sum(axis=2)
         weighted[i] = wv
     unw = None
@@ -647,7 +656,7 @@ def _delayed_variances(stack: ModalStack, sp: SpeedParts):
         unw = out[:, :, nwt * npt:] + S.sum(axis=2)
     policy = stack.policy
     ok = _cf.track_ok(stack.poles, sp.a1, sp.a2, policy, sp.filt)
-    ok &= (stack.accepted & (stack.error <= policy.accuracy_limit))[:, None]
+    ok &= stack.usable[:, None]
     for v, axes in ((weighted, (0, 3)), (unw, 2)):
         # finite and > 0 (NaN fails both comparisons): two reductions in the usual case
         if v is not None and not (v.min() > 0 and v.max() < np.inf):
