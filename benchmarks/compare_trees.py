@@ -14,7 +14,9 @@ medians (new / old) and the load average.
 
 Then the same for ``ayd_ss.nmv_many``: alternate calls of 2000 random configurations
 each (speeds 20-600 km/h), and the throughput (configurations per CPU second, from the
-median call) of each tree and its ratio (new / old).
+median call) of each tree and its ratio (new / old); and for the design grid
+(``ayd_ss.comfort.grid.grid_variances``, the sweeps' kernel): 500 configurations at 40
+speeds with two weightings, in (configuration, speed) points per CPU second.
 """
 
 from __future__ import annotations
@@ -88,6 +90,25 @@ def main() -> None:
     for tree, x, t in zip(trees, rate, many_times):
         print(f"{tree}: nmv_many {x:.0f} configurations/s (median of {len(t)} calls of {nb})")
     print(f"nmv_many throughput new / old: {rate[1] / rate[0]:.3f}; "
+          f"load average {os.getloadavg()[0]:.2f}")
+    grid_times: list[list[float]] = [[], []]
+    nv, sp = 500, np.linspace(20.0, 600.0, 40) / 3.6
+    for r in range(max(4, rounds // 3)):
+        k, c = 10 ** rng.uniform(6, 8, nv), 10 ** rng.uniform(4, 6, nv)
+        a = np.radians(rng.uniform(0, 30, nv))
+        for which in ((0, 1) if r % 2 == 0 else (1, 0)):
+            pkg, mods = loaded[which]
+            sys.modules.update(mods)
+            grid = importlib.import_module("ayd_ss.comfort.grid").grid_variances
+            t0 = clock()
+            grid(None, sp, k, c, a, weightings=("en12299", "sperling"))
+            grid_times[which].append(clock() - t0)
+            for m in mods:
+                del sys.modules[m]
+    grate = [nv * len(sp) / np.median(t) for t in grid_times]
+    for tree, x in zip(trees, grate):
+        print(f"{tree}: grid {x:.0f} points/s (median of {len(grid_times[0])} calls)")
+    print(f"grid throughput new / old: {grate[1] / grate[0]:.3f}; "
           f"load average {os.getloadavg()[0]:.2f}")
 
 
