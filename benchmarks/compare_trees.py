@@ -35,6 +35,7 @@ def load(tree: str):
     try:
         pkg = importlib.import_module("ayd_ss")
         pkg.nmv(300.0)  # import everything the call needs
+        importlib.import_module("ayd_ss.comfort.grid")
     finally:
         sys.path.remove(tree)
     mods = {k: v for k, v in sys.modules.items() if k == "ayd_ss" or k.startswith("ayd_ss.")}
