@@ -56,7 +56,9 @@ __all__ = [
 ]
 
 LAW_INPUTS = ("delta", "delta_dot")
+"""Input names of every law: elongation (m) and elongation rate (m/s), in this order."""
 LAW_OUTPUTS = ("F",)
+"""Output name of every law: the axial force (N), tension positive."""
 
 
 class LawMatrices(NamedTuple):
