@@ -5,7 +5,11 @@
   inventories in ``docs/_intersphinx``) is a URL that the inventory lists, spelled out
   (Sphinx expands ``$`` only at the end of an inventory URI, so a ``generated/$.html``
   entry used to give dead links such as ``.../generated/$.html``);
-* no page shows raw Markdown table markup (``| a | b |`` lines, ``|---|`` rules) as text.
+* no page shows raw Markdown table markup (``| a | b |`` lines, ``|---|`` rules) as text;
+* on the pages written for users (everything outside ``api/``) every Python role is a link:
+  Sphinx renders a role whose target it cannot find as unlinked code, silently when
+  ``nitpicky`` is off, so a misspelt ``{func}`ayd_ss.nmv_mnay``` would pass unnoticed;
+* every guide page links the names in its prose to the API reference.
 
 The site is ``docs/_build/html`` (``.ci/run`` builds it before the tests; outside CI the
 ``site`` fixture of ``test_browser.py`` builds it when missing).
@@ -30,6 +34,10 @@ BASES = dict(re.findall(r'"(\w+)": "(https://[^"]+/)"', _CONF))
 _ROW = re.compile(r"^\s*\|.*\|.*\|\s*$|^\s*\|?\s*:?-{3,}:?\s*\|")
 _BLOCK = {"p", "div", "li", "tr", "br", "h1", "h2", "h3", "h4", "section", "table"}
 _SKIP = {"pre", "code", "script", "style", "textarea"}
+# a Python role as Sphinx writes it: resolved, the <code> is the first child of an <a>
+_XREF = re.compile(r'(<a\s[^>]*>\s*)?<code class="xref py[^"]*"[^>]*>(.*?)</code>', re.S)
+_API_LINK = re.compile(r'<a class="reference internal" href="(?:\.\./)*api/[^"]*"[^>]*>'
+                       r'\s*<code class="xref py')
 
 
 def inventory_urls() -> set[str]:
@@ -97,6 +105,11 @@ def bad_references(page: _Page, known: set[str]) -> list[str]:
     return bad
 
 
+def unlinked_roles(html: str) -> list[str]:
+    """The text of every Python role on a page that is not a link."""
+    return [re.sub(r"<[^>]+>", "", m.group(2)) for m in _XREF.finditer(html) if not m.group(1)]
+
+
 def _pages(site: Path) -> list[Path]:  # noqa: F811
     return sorted(p for p in site.rglob("*.html") if "_static" not in p.relative_to(site).parts)
 
@@ -116,6 +129,15 @@ def test_checkers_find_raw_tables_and_dead_references(tmp_path):
     assert raw_table_lines(parsed) == ["| k (N/m) | point | NMV |", "|---|---|"]
     bad = bad_references(parsed, inventory_urls())
     assert len(bad) == 2 and "'$'" in bad[0] and "not in the offline" in bad[1]
+
+
+def test_checker_finds_unlinked_roles():
+    html = ('<p><a class="reference internal" href="../api/generated/ayd_ss.nmv.html" '
+            'title="ayd_ss.nmv"><code class="xref py py-func docutils literal notranslate">'
+            '<span class="pre">nmv</span></code></a> and <code class="xref py py-func docutils'
+            ' literal notranslate"><span class="pre">nmv_mnay</span></code></p>')
+    assert unlinked_roles(html) == ["nmv_mnay"]
+    assert len(_API_LINK.findall(html)) == 1
 
 
 def test_inventories_spell_out_every_url():
@@ -152,6 +174,21 @@ def test_no_raw_table_markup(site):  # noqa: F811
     bad = [f"{p.relative_to(site)}: {line[:100]}" for p in _pages(site)
            for line in raw_table_lines(read_page(p))]
     assert not bad, f"{len(bad)} lines of raw table markup, e.g. {bad[:10]}"
+
+
+def test_roles_on_user_pages_are_links(site):  # noqa: F811
+    bad = [f"{p.relative_to(site)}: {t}" for p in _pages(site)
+           if p.relative_to(site).parts[0] != "api"
+           for t in unlinked_roles(p.read_text(encoding="utf-8"))]
+    assert not bad, f"{len(bad)} Python roles that link nowhere, e.g. {bad[:10]}"
+
+
+def test_guides_link_their_names_to_the_api(site):  # noqa: F811
+    guides = sorted(p for p in (site / "guide").glob("*.html") if p.name != "index.html")
+    assert len(guides) >= 8
+    few = {p.name: n for p in guides
+           if (n := len(_API_LINK.findall(p.read_text(encoding="utf-8")))) < 5}
+    assert not few, f"guide pages with fewer than 5 links from their prose to the API: {few}"
 
 
 @pytest.mark.parametrize("page", ["notebooks/03_paper_study.html", "guide/comfort.html",

@@ -53,7 +53,8 @@ MODULES = (
     "ayd_ss.lateral.model", "ayd_ss.lateral.stability", "ayd_ss.lateral.comfort",
     "ayd_ss.lateral.plots", "ayd_ss.studies.sweep", "ayd_ss.studies.optimum",
     "ayd_ss.studies.plots", "ayd_ss.explorer", "ayd_ss.dampers.passivity",
-    "ayd_ss.dampers.reduction", "ayd_ss.dampers.registry",
+    "ayd_ss.dampers.reduction", "ayd_ss.dampers.registry", "ayd_ss.comfort.batched",
+    "ayd_ss.comfort.caches", "ayd_ss.weighting.wd",
 )
 MODULES_OUT = DOCS / "api" / "modules"
 # Subpackages that the guides import from (``from ayd_ss.dampers import Maxwell``): each

@@ -59,7 +59,9 @@ NAMES: dict[str, tuple[str, dict[str, tuple[str, str]]]] = {
         **{f"scipy.{n}": ("function", _GEN) for n in (
             "linalg.solve_continuous_lyapunov", "linalg.expm", "linalg.eig",
             "optimize.least_squares", "optimize.minimize_scalar", "optimize.nnls",
-            "optimize.linear_sum_assignment", "signal.lsim", "signal.welch")},
+            "optimize.linear_sum_assignment", "signal.lsim", "signal.welch",
+            "linalg.expm_frechet", "optimize.minimize", "optimize.brentq",
+            "integrate.solve_ivp")},
         "scipy.stats.norm": ("data", _GEN),
     }),
     "control": ("control", {
