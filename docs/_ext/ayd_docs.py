@@ -54,7 +54,8 @@ MODULES = (
     "ayd_ss.lateral.plots", "ayd_ss.studies.sweep", "ayd_ss.studies.optimum",
     "ayd_ss.studies.plots", "ayd_ss.explorer", "ayd_ss.dampers.passivity",
     "ayd_ss.dampers.reduction", "ayd_ss.dampers.registry", "ayd_ss.comfort.batched",
-    "ayd_ss.comfort.caches", "ayd_ss.weighting.wd",
+    "ayd_ss.comfort.caches", "ayd_ss.weighting.wd", "ayd_ss.comfort.equivalent_linear",
+    "ayd_ss.lateral.describing_function",
 )
 MODULES_OUT = DOCS / "api" / "modules"
 # Subpackages that the guides import from (``from ayd_ss.dampers import Maxwell``): each
@@ -122,6 +123,8 @@ def write_api_page() -> int:
         "Every public name of the ``ayd_ss`` namespace (``from ayd_ss import ...``), grouped",
         "by the subpackage that defines it. The list is generated from the package at build",
         "time. The physics behind each name is in :doc:`../model`.",
+        "",
+        ".. py:module:: ayd_ss",
         "",
         ".. currentmodule:: ayd_ss",
         "",
