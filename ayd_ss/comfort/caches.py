@@ -8,7 +8,7 @@ times:
 cache                                                  what it saves
 =====================================================  =====================================
 ``comfort.model._preset_spectrum`` (8)                 the ``"low"``/``"high"`` spectra
-``comfort.prepared.weighting_modal`` (8)              ``Wab`` matrices and modal form per
+``comfort.prepared.weighting_modal`` (8)               ``Wab`` matrices and modal form per
                                                        weighting (an eigendecomposition)
 ``comfort.h2._terms`` (16)                             the index pairs of the closed form
 ``comfort.h2._filter_terms`` (64 MB)                   the closed form's track-filter and
