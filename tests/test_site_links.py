@@ -34,6 +34,8 @@ BASES = dict(re.findall(r'"(\w+)": "(https://[^"]+/)"', _CONF))
 _ROW = re.compile(r"^\s*\|.*\|.*\|\s*$|^\s*\|?\s*:?-{3,}:?\s*\|")
 _BLOCK = {"p", "div", "li", "tr", "br", "h1", "h2", "h3", "h4", "section", "table"}
 _SKIP = {"pre", "code", "script", "style", "textarea"}
+# MyST role markup left as text (a role in text that is not parsed as MyST, e.g. raw HTML)
+_RAW_ROLE = re.compile(r"\{(?:py:)?(?:func|class|meth|mod|data|attr|exc|obj|ref|doc|term|math)\}`")
 # a Python role as Sphinx writes it: resolved, the <code> is the first child of an <a>
 _XREF = re.compile(r'(<a\s[^>]*>\s*)?<code class="xref py[^"]*"[^>]*>(.*?)</code>', re.S)
 _API_LINK = re.compile(r'<a class="reference internal" href="(?:\.\./)*api/[^"]*"[^>]*>'
@@ -91,6 +93,11 @@ def read_page(path: Path) -> _Page:
     return p
 
 
+def raw_roles(page: _Page) -> list[str]:
+    text = "".join(page.text)
+    return [text[max(0, m.start() - 30):m.end() + 30] for m in _RAW_ROLE.finditer(text)]
+
+
 def raw_table_lines(page: _Page) -> list[str]:
     return [ln.strip() for ln in "".join(page.text).splitlines() if _ROW.match(ln)]
 
@@ -127,6 +134,8 @@ def test_checkers_find_raw_tables_and_dead_references(tmp_path):
         "<a href='https://example.org/a'>z</a></p>")
     parsed = read_page(page)
     assert raw_table_lines(parsed) == ["| k (N/m) | point | NMV |", "|---|---|"]
+    page.write_text("<p>checked against {func}`nmv <ayd_ss.nmv>`</p><pre>{func}`x`</pre>")
+    assert len(raw_roles(read_page(page))) == 1
     bad = bad_references(parsed, inventory_urls())
     assert len(bad) == 2 and "'$'" in bad[0] and "not in the offline" in bad[1]
 
@@ -174,6 +183,11 @@ def test_no_raw_table_markup(site):  # noqa: F811
     bad = [f"{p.relative_to(site)}: {line[:100]}" for p in _pages(site)
            for line in raw_table_lines(read_page(p))]
     assert not bad, f"{len(bad)} lines of raw table markup, e.g. {bad[:10]}"
+
+
+def test_no_raw_role_markup(site):  # noqa: F811
+    bad = [f"{p.relative_to(site)}: {t!r}" for p in _pages(site) for t in raw_roles(read_page(p))]
+    assert not bad, f"{len(bad)} MyST roles shown as text, e.g. {bad[:10]}"
 
 
 def test_roles_on_user_pages_are_links(site):  # noqa: F811

@@ -291,8 +291,13 @@ def _notebook_summary(src: Path) -> tuple[str, str]:
     title = first.strip("# ").split("—", 1)[-1].strip()
     row = re.search(rf"^\| `{re.escape(src.name)}` \| (.*) \|$",
                     (DOCS / "tutorials.md").read_text(encoding="utf-8"), flags=re.M)
-    text = re.sub(r"[`*$]", "", row.group(1)) if row else ""
-    return title, html.escape(text)
+    text = row.group(1) if row else ""
+    # a MyST role shows its title, or its target (``~`` keeps the last name only)
+    text = re.sub(r"\{[\w:-]+\}`([^`<]*?)\s*<[^>`]*>`", r"\1", text)
+    text = re.sub(r"\{[\w:-]+\}`~?([^`]*)`",
+                  lambda m: m.group(1).rsplit(".", 1)[-1] if m.group(0).count("~") else m.group(1),
+                  text)
+    return title, html.escape(re.sub(r"[`*$]", "", text))
 
 
 def write_gallery(notebooks: list[Path]) -> None:
