@@ -342,6 +342,12 @@ def test_docs_page_in_browser(browser, site, name):
         assert browser.evaluate("document.querySelectorAll('.cell_output table').length") >= 1
     if name in ("cli.html", "api/index.html"):
         return  # generated reference text (argparse usage lines), not examples to read
+    wide = _wide_code(browser)
+    assert not wide, f"{name}: code blocks scroll sideways at {CODE_WIDTH_PX} px: {wide[:5]}"
+
+
+def _wide_code(browser: Browser) -> list[str]:
+    """The longest line of each code block of the open page that scrolls sideways."""
     browser.call("Emulation.setDeviceMetricsOverride", width=CODE_WIDTH_PX, height=900,
                  deviceScaleFactor=1, mobile=False)
     wide = browser.evaluate(
@@ -349,7 +355,23 @@ def test_docs_page_in_browser(browser, site, name):
         ".filter(p => p.scrollWidth > p.clientWidth + 1)"
         ".map(p => p.textContent.split('\\n').reduce((a, b) => a.length > b.length ? a : b))")
     browser.call("Emulation.clearDeviceMetricsOverride")
-    assert not wide, f"{name}: code blocks scroll sideways at {CODE_WIDTH_PX} px: {wide[:5]}"
+    return wide
+
+
+def test_code_fits_on_every_user_page(browser, site):
+    # every page written for users (not the generated API and CLI reference), not only
+    # the ones opened above: examples and printed output fit the column at 1400 px
+    pages = sorted(p for p in site.rglob("*.html")
+                   if p.relative_to(site).parts[0] not in ("api", "_static", "_modules")
+                   and p.name not in ("cli.html", "genindex.html", "search.html",
+                                      "py-modindex.html"))
+    assert len(pages) > 20
+    wide = {}
+    for page in pages:
+        browser.open(page.as_uri())
+        if found := _wide_code(browser):
+            wide[str(page.relative_to(site))] = found[:3]
+    assert not wide, f"code blocks that scroll sideways at {CODE_WIDTH_PX} px: {wide}"
 
 
 def test_every_docs_page_has_working_internal_links(site):
