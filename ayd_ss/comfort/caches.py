@@ -8,7 +8,7 @@ times:
 cache                                                  what it saves
 =====================================================  =====================================
 ``comfort.model._preset_spectrum`` (8)                 the ``"low"``/``"high"`` spectra
-``comfort.prepared.weighting_modal`` (8)              ``Wab`` matrices and modal form per
+``comfort.prepared.weighting_modal`` (8)               ``Wab`` matrices and modal form per
                                                        weighting (an eigendecomposition)
 ``comfort.methods.exact._speed_parts`` (64 MB)        the kernel's track-filter and delay
                                                        factors per batch of speeds
