@@ -10,7 +10,7 @@ cache                                                  what it saves
 ``comfort.model._preset_spectrum`` (8)                 the ``"low"``/``"high"`` spectra
 ``comfort.prepared.weighting_modal`` (8)               ``Wab`` matrices and modal form per
                                                        weighting (an eigendecomposition)
-``comfort.methods.exact._speed_parts`` (64 MB)        the kernel's track-filter and delay
+``comfort.methods.exact._speed_parts`` (64 MB)         the kernel's track-filter and delay
                                                        factors per batch of speeds
 ``comfort.plant._distances`` (64)                      wheelset distances per layout
 ``excitation.delays._unit_poles``                      Padé poles per order (``np.roots``)
@@ -25,7 +25,7 @@ cache                                                  what it saves
 ``dampers.passivity._field_names``                     dataclass field names per law class
 ``comfort.template.maxwell_batch``, ``reduced_batch``  the batch templates of ``nmv_many``
 ``comfort.kernel._pair_terms``,                        index pairs and their grouping by
-``comfort.kernel._correlation_terms`` (16)             distance
+``comfort.kernel._correlation_terms`` (16)             wheelset distance
 ``comfort.batched._no_damper_model``                   the no-damper model per weighting
 ``Vehicle.description``, ``Vehicle.matrices``          per vehicle (``cached_property``;
                                                        they go with the vehicle)
