@@ -76,63 +76,195 @@ SLOW_FILES = frozenset({
     "tests/studies/test_sweep_resume.py",
 })
 SLOW_TESTS = {
-    "tests/test_docs.py": {"test_code_block_runs",
-                           "test_docstring_examples[ayd_ss.lateral.plots]"},
-    "tests/cli/test_cli_bad_input.py": {"test_no_traceback_reaches_a_real_terminal",
-                                        "test_interrupted_sweep_leaves_no_corrupt_output"},
+    "tests/test_docs.py": {
+        "test_code_block_runs",
+        "test_docstring_examples[ayd_ss.lateral.describing_function]",
+        "test_docstring_examples[ayd_ss.lateral.plots]",
+        "test_docstring_examples[ayd_ss.studies.design_map]",
+    },
+    "tests/test_explore.py": {
+        "test_a_vehicle_file_with_lateral_data",
+        "test_an_update_moves_the_same_artists",
+    },
+    "tests/test_lazy_imports.py": {
+        "test_every_module_imports_first_in_a_fresh_interpreter",
+        "test_quick_commands_load_no_heavy_package",
+    },
+    "tests/cli/test_cli_accuracy.py": {
+        "test_a_warning_reaches_the_user_as_one_line",
+        "test_the_suggested_method_answers",
+    },
+    "tests/cli/test_cli_bad_input.py": {
+        "test_interrupted_sweep_leaves_no_corrupt_output",
+        "test_no_traceback_reaches_a_real_terminal",
+    },
     "tests/cli/test_cli_comfort_signal.py": {
-        "test_every_zone_with_times_headline_is_worst_and_spans_agree"},
+        "test_every_zone_with_times_headline_is_worst_and_spans_agree",
+    },
+    "tests/cli/test_cli_design_vehicle.py": {
+        "test_design_file_with_lateral_table_only_keeps_the_reference_nmv",
+        "test_design_refines_between_the_grid_neighbours",
+        "test_design_takes_the_vertical_vehicle_from_the_file",
+        "test_design_warns_when_the_optimum_is_on_the_edge",
+    },
+    "tests/cli/test_cli_index.py": {
+        "test_simulate_index_option",
+    },
+    "tests/cli/test_cli_paths.py": {
+        "test_report_does_not_overwrite_a_foreign_file",
+    },
     "tests/cli/test_cli_sweep_scheduler.py": {
-        "test_killed_cluster_sweep_resumes_with_only_the_rest"},
-    "tests/cli/test_cli_vehicle.py": {"test_simulate"},
-    "tests/comfort/test_batched.py": {"test_user_page_examples_run"},
-    "tests/comfort/test_chain.py": {"test_bode_plot_works_on_the_chain_and_the_vehicle",
-                                    "test_track_transfer_matches_exact_delays_in_band"},
-    "tests/comfort/test_comfort.py": {"test_exact_agrees_with_frequency_integration"},
+        "test_bad_scheduler_address_fails_fast_in_one_line",
+        "test_killed_cluster_sweep_resumes_with_only_the_rest",
+    },
+    "tests/cli/test_cli_vehicle.py": {
+        "test_simulate",
+    },
+    "tests/comfort/test_batched.py": {
+        "test_user_page_examples_run",
+    },
+    "tests/comfort/test_batched_grid.py": {
+        "test_stiff_laws_against_frequency_integration[0.11]",
+    },
+    "tests/comfort/test_chain.py": {
+        "test_bode_plot_works_on_the_chain_and_the_vehicle",
+        "test_track_transfer_matches_exact_delays_in_band",
+    },
+    "tests/comfort/test_comfort.py": {
+        "test_exact_agrees_with_frequency_integration",
+    },
     "tests/comfort/test_edge_cases.py": {
+        "test_low_speed_exact_equals_frequency_integration",
         "test_very_low_speed_tends_to_the_uncorrelated_wheelset_limit",
-        "test_low_speed_exact_equals_frequency_integration"},
-    "tests/comfort/test_indices.py": {"test_fit_against_its_own_table_by_the_frequency_method",
-                                      "test_every_spectrum_exact_agrees_with_frequency",
-                                      "test_new_weightings_exact_agrees_with_frequency",
-                                      "test_a_psd_table_is_refused_by_the_exact_method"},
+    },
+    "tests/comfort/test_equivalent_linear.py": {
+        "test_sigma_v_is_the_dashpot_velocity_rms_and_a_fixed_point",
+    },
+    "tests/comfort/test_error_estimate.py": {
+        "test_closed_form_estimate_bounds_the_real_error",
+        "test_former_estimate_understated_the_error",
+        "test_gramian_estimate_bounds_the_real_error",
+        "test_result_above_the_tolerance_is_refused",
+    },
+    "tests/comfort/test_filter_cache.py": {
+        "test_speed_batch_cache_is_bounded_in_bytes",
+    },
+    "tests/comfort/test_frequency_tail.py": {
+        "test_frequency_agrees_with_exact_on_fast_light_modes",
+        "test_frequency_agrees_with_resolved_grid_where_exact_is_refused",
+    },
+    "tests/comfort/test_indices.py": {
+        "test_a_psd_table_is_refused_by_the_exact_method",
+        "test_every_spectrum_exact_agrees_with_frequency",
+        "test_fit_against_its_own_table_by_the_frequency_method",
+        "test_new_weightings_exact_agrees_with_frequency",
+    },
     "tests/comfort/test_pipeline.py": {
-        "test_simulation_is_keyed_by_points_and_shifts_by_the_description"},
-    "tests/comfort/test_properties.py": {"test_exact_equals_frequency_integration"},
-    "tests/comfort/test_psd.py": {"test_psd_integrates_to_the_exact_variance"},
+        "test_exact_frequency_and_pade_agree[6 wheelsets-60.0]",
+        "test_simulation_is_keyed_by_points_and_shifts_by_the_description",
+    },
+    "tests/comfort/test_properties.py": {
+        "test_exact_equals_frequency_integration",
+    },
+    "tests/comfort/test_psd.py": {
+        "test_psd_integrates_to_the_exact_variance",
+    },
     "tests/comfort/test_simulate.py": {
-        "test_track_scaling_and_reproducibility",
+        "test_block_rms_and_cc_are_consistent",
+        "test_frequency_integration_reproduces_h2_rms",
+        "test_simulated_rms_agrees_with_h2_within_four_sd",
         "test_sinusoidal_track_gives_the_analog_amplitude_up_to_a_quarter_of_fs",
-        "test_frequency_integration_reproduces_h2_rms"},
+        "test_standard_nmv_follows_block_rms_scatter",
+        "test_track_scaling_and_reproducibility",
+    },
     "tests/comfort/test_simulate_index.py": {
         "test_index_nmv_is_the_default_result",
-        "test_time_domain_index_agrees_with_h2_within_four_sd"},
+        "test_time_domain_index_agrees_with_h2_within_four_sd",
+    },
+    "tests/comfort/test_simulate_nonlinear.py": {
+        "test_linear_law_reproduces_simulate_comfort_realisation",
+        "test_step_is_converged_at_400_hz",
+        "test_stepper_single_maxwell_against_fine_explicit_integration",
+    },
     "tests/comfort/test_stiff_laws.py": {
-        "test_stiff_law_agrees_with_frequency_integration_without_warning"},
+        "test_stiff_law_agrees_with_frequency_integration_without_warning",
+    },
+    "tests/dampers/test_fit.py": {
+        "test_standard_errors_are_calibrated_over_repeated_noise",
+    },
     "tests/dampers/test_fit_edges.py": {
+        "test_cli_fits_every_model_and_fix_option",
         "test_sample_works_after_a_non_editable_install",
-        "test_undefined_standard_error_gives_strict_json_and_a_warning"},
-    "tests/excitation/test_catalogue.py": {"test_csv_kinds"},
-    "tests/excitation/test_delays.py": {"test_wheelset_chain_matches_exact_delays"},
-    "tests/excitation/test_measured.py": {"test_profile_csv"},
-    "tests/io/test_fuzz_csv.py": {"test_damper_reader_on_structured_csv",
-                                  "test_acceleration_reader_on_structured_csv",
-                                  "test_acceleration_reader_on_a_corrupted_valid_record"},
+        "test_undefined_standard_error_gives_strict_json_and_a_warning",
+    },
+    "tests/excitation/test_catalogue.py": {
+        "test_csv_kinds",
+    },
+    "tests/excitation/test_delays.py": {
+        "test_wheelset_chain_matches_exact_delays",
+    },
+    "tests/excitation/test_measured.py": {
+        "test_profile_csv",
+    },
+    "tests/excitation/test_tabulated.py": {
+        "test_a_sharp_peak_is_fitted_without_spikes_between_the_points",
+        "test_cli_shows_the_fit_error",
+        "test_coverage_is_reported_and_a_mostly_uncovered_band_refused",
+        "test_peak_table_gives_the_variance_of_the_table_itself",
+    },
+    "tests/io/test_fuzz_csv.py": {
+        "test_acceleration_reader_on_a_corrupted_valid_record",
+        "test_acceleration_reader_on_structured_csv",
+        "test_damper_reader_on_structured_csv",
+    },
+    "tests/io/test_vehicle_file_lateral.py": {
+        "test_empty_vehicle_file_through_the_cli_has_no_traceback",
+        "test_template_has_a_lateral_table_that_stability_and_design_use",
+    },
+    "tests/lateral/test_describing_function.py": {
+        "test_blow_off_makes_a_subcritical_branch",
+        "test_perturbation_grows_above_and_decays_below_the_predicted_speed",
+    },
+    "tests/lateral/test_design_map.py": {
+        "test_best_design_is_the_constrained_minimum",
+        "test_design_cli_json",
+        "test_map_entries_are_the_single_point_results",
+        "test_plot_design_map",
+    },
     "tests/model/test_extreme_dampers.py": {
-        "test_cli_nmv_of_a_vanishing_damper_is_no_damper",
         "test_cli_eig_of_a_rigid_maxwell_damper_is_the_dashpot",
-        "test_cli_eig_refuses_a_carbody_mode_that_is_not_oscillatory"},
+        "test_cli_eig_refuses_a_carbody_mode_that_is_not_oscillatory",
+        "test_cli_nmv_of_a_vanishing_damper_is_no_damper",
+    },
     "tests/studies/test_design_optimum.py": {
+        "test_k_and_c_jointly_is_a_kkt_point",
         "test_manchester_design_is_not_beaten_by_its_neighbours",
-        "test_k_and_c_jointly_is_a_kkt_point"},
-    "tests/studies/test_sweep.py": {"test_frequency_sweep_in_speed_blocks_equals_exact",
-                                    "test_psd_integrates_to_the_variance",
-                                    "test_netcdf_round_trip_and_reuse"},
+    },
+    "tests/studies/test_report_blow_off.py": {
+        "test_blow_off_files_are_in_the_manifest",
+        "test_blow_off_numbers_equal_a_direct_call",
+        "test_blow_off_section_is_in_both_pages_with_readable_headers",
+        "test_layout_figure_is_near_the_top_with_a_caption",
+        "test_layout_is_of_the_reports_own_vehicle",
+    },
+    "tests/studies/test_sweep.py": {
+        "test_frequency_sweep_in_speed_blocks_equals_exact",
+        "test_netcdf_round_trip_and_reuse",
+        "test_psd_integrates_to_the_variance",
+    },
     "tests/studies/test_sweep_dask.py": {
-        "test_interrupted_dask_sweep_resumes_with_only_the_rest"},
-    "tests/studies/test_sweep_indices.py": {"test_checkpoint_hash_includes_the_indices"},
-    "tests/studies/test_sweep_store.py": {"test_streamed_file_equals_the_in_memory_sweep",
-                                          "test_compression_shrinks_the_file_and_changes_no_value"},
+        "test_interrupted_dask_sweep_resumes_with_only_the_rest",
+    },
+    "tests/studies/test_sweep_indices.py": {
+        "test_checkpoint_hash_includes_the_indices",
+    },
+    "tests/studies/test_sweep_store.py": {
+        "test_compression_shrinks_the_file_and_changes_no_value",
+        "test_streamed_file_equals_the_in_memory_sweep",
+    },
+    "tests/studies/test_threads.py": {
+        "test_sweep_tasks_and_workers_use_one_blas_thread_without_environment_variables",
+    },
 }
 
 

@@ -7,14 +7,16 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 
 from ayd_ss.studies.sweep import parts_dir
 
-# Frequency integration: about 0.6 s per vehicle and speed, so tasks of 2 vehicles are
-# running when the signal comes, on both workers.
-ARGV = ["--speed", "100", "200", "300", "--k", "5e6", "1e7", "2e7", "3e7", "5e7", "1e8",
-        "--c", "5e5", "--method", "frequency", "--chunk-size", "2", "--jobs", "2",
+# Frequency integration: about 0.6 s per vehicle and speed, so tasks of one vehicle are
+# running on both workers when the signal comes (it is sent as soon as the first task is on
+# disk), and most of the twelve are still to do: the sweep cannot have finished.
+ARGV = ["--speed", "300", "--k", *(f"{k:.3g}" for k in np.geomspace(5e6, 1e8, 12)),
+        "--c", "5e5", "--method", "frequency", "--chunk-size", "1", "--jobs", "2",
         "--no-progress"]
 RUNS = 20
 
@@ -29,7 +31,8 @@ def _one_run(out, delay: float):
     t0 = time.monotonic()
     # both workers started and a task finished (generous: start-up alone can take 30 s on
     # a loaded machine)
-    while not (len(_children(proc.pid)) >= 2 and any(parts_dir(out).glob("chunk-*.npz"))):
+    # (the cheap test first: listing /proc on every poll would compete with the sweep)
+    while not (any(parts_dir(out).glob("chunk-*.npz")) and len(_children(proc.pid)) >= 2):
         assert proc.poll() is None, proc.communicate()
         if time.monotonic() - t0 > 600.0:
             proc.kill()
