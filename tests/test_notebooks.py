@@ -22,12 +22,14 @@ from __future__ import annotations
 import re
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import jupytext
-import nbformat
 import pytest
-from nbclient import NotebookClient
-from nbclient.exceptions import CellExecutionError
+
+# jupytext, nbformat and nbclient are imported where used: nbformat's schema validation
+# takes seconds to import, and every pytest run collects this file (the fast tier too).
+if TYPE_CHECKING:
+    import nbformat
 
 NB_DIR = Path(__file__).resolve().parents[1] / "notebooks"
 EXPECTED = (
@@ -86,6 +88,8 @@ warnings.resetwarnings()  # the kernel's own shutdown may warn; that is not the 
 
 
 def _load(path: Path) -> nbformat.NotebookNode:
+    import jupytext
+
     return jupytext.read(path, fmt="py:percent")
 
 
@@ -102,6 +106,9 @@ def test_no_ipynb_committed():
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
 def test_plain_text_percent_format(path):
+    import jupytext
+    import nbformat
+
     text = path.read_text(encoding="utf-8")
     assert text.startswith("# %%"), f"{path.name}: expected a jupytext percent file ('# %%' first)"
     nb = _load(path)
@@ -122,6 +129,9 @@ def _kernel_env(monkeypatch) -> None:
 
 def _execute(nb, *, allow_errors: bool = False) -> float:
     """Run ``nb`` in place with the prelude and the figure check around it; seconds taken."""
+    import nbformat
+    from nbclient import NotebookClient
+
     nb.cells.insert(0, nbformat.v4.new_code_cell(PRELUDE))
     nb.cells.append(nbformat.v4.new_code_cell(CHECK_FIGURES))
     client = NotebookClient(nb, timeout=120, kernel_name="python3", allow_errors=allow_errors,
@@ -142,6 +152,8 @@ def _stderr(nb) -> str:
 
 def test_harness_catches_warnings_and_unlabelled_axes(monkeypatch):
     # The checks above must be able to fail: a warning and an axis without units.
+    import nbformat
+
     _kernel_env(monkeypatch)
     nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
         "import warnings\nimport matplotlib.pyplot as plt\n"
@@ -156,6 +168,8 @@ def test_harness_catches_warnings_and_unlabelled_axes(monkeypatch):
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
 def test_notebook_executes(path, monkeypatch):
+    from nbclient.exceptions import CellExecutionError
+
     _kernel_env(monkeypatch)
     nb = _load(path)
     n_own = len(nb.cells)

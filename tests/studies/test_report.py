@@ -32,6 +32,7 @@ from ayd_ss.studies.report import (
     build_report,
 )
 from ayd_ss.studies.sweep import load_sweep, sweep
+from tests.studies.conftest import DRAWN
 
 
 @pytest.fixture(scope="module")
@@ -42,16 +43,10 @@ def report(tmp_path_factory):
     return out, code, time.perf_counter() - t0
 
 
-DRAWN = ReportSettings(speed_step_kmh=30.0, f_step_hz=0.2, n_c=7, dpi=50,
-                       blow_off_v0=(0.005, 0.02))
-
-
 @pytest.fixture(scope="module")
-def drawn(tmp_path_factory):
+def drawn(drawn_report):
     """Coarse grids with every figure and data file (what --quick leaves out)."""
-    out = tmp_path_factory.mktemp("drawn")
-    build_report(out, settings=DRAWN, jobs=1, progress=False)
-    return out
+    return drawn_report[0]
 
 
 def test_quick_report_runs_in_time(report, capsys):

@@ -19,17 +19,15 @@ from ayd_ss.studies.report import (
     ReportSettings,
     build_report,
 )
+from tests.studies.conftest import DRAWN
 
-V0 = (0.005, 0.02)  # one on each side of the knee: hunting below / above 400 km/h
-DRAWN = ReportSettings(speed_step_kmh=50.0, f_step_hz=0.5, n_c=5, dpi=50, blow_off_v0=V0)
+V0 = DRAWN.blow_off_v0  # one on each side of the knee: hunting below / above 400 km/h
 LAYOUT = next(iter(LAYOUT_FIGURE))
 
 
 @pytest.fixture(scope="module")
-def drawn(tmp_path_factory):
-    out = tmp_path_factory.mktemp("blow_off")
-    res = build_report(out, settings=DRAWN, jobs=1, progress=False)
-    return out, res
+def drawn(drawn_report):
+    return drawn_report
 
 
 @pytest.fixture(scope="module")
