@@ -83,8 +83,12 @@ SLOW_TESTS = {
         "test_docstring_examples[ayd_ss.studies.design_map]",
     },
     "tests/test_explore.py": {
+        "test_a_speed_change_keeps_the_background",
         "test_a_vehicle_file_with_lateral_data",
         "test_an_update_moves_the_same_artists",
+        "test_table_equals_nmv_after_moving_the_sliders",
+        "test_the_critical_speed_does_not_hold_up_an_update",
+        "test_track_and_index_selectors",
     },
     "tests/test_lazy_imports.py": {
         "test_every_module_imports_first_in_a_fresh_interpreter",
@@ -98,8 +102,14 @@ SLOW_TESTS = {
         "test_interrupted_sweep_leaves_no_corrupt_output",
         "test_no_traceback_reaches_a_real_terminal",
     },
+    "tests/cli/test_cli_comfort.py": {
+        "test_index_choices_and_entry_point",
+    },
     "tests/cli/test_cli_comfort_signal.py": {
+        "test_a_time_column_in_seconds_is_checked_against_fs[elapsed [s]]",
+        "test_a_time_column_in_seconds_is_checked_against_fs[timestamp_s]",
         "test_every_zone_with_times_headline_is_worst_and_spans_agree",
+        "test_sinusoid_nmv_from_wab_magnitude[1.0]",
     },
     "tests/cli/test_cli_design_vehicle.py": {
         "test_design_file_with_lateral_table_only_keeps_the_reference_nmv",
@@ -108,22 +118,38 @@ SLOW_TESTS = {
         "test_design_warns_when_the_optimum_is_on_the_edge",
     },
     "tests/cli/test_cli_index.py": {
+        "test_signal_index_refuses_a_foreign_weighting",
+        "test_signal_iso2631_of_a_sinusoid_is_the_table_weight",
+        "test_signal_wz_of_a_sinusoid_is_sperlings_classical_value[10.0]",
+        "test_signal_wz_of_a_sinusoid_is_sperlings_classical_value[5.0]",
         "test_simulate_index_option",
     },
     "tests/cli/test_cli_paths.py": {
+        "test_our_own_finished_sweep_of_other_options_needs_force",
         "test_report_does_not_overwrite_a_foreign_file",
+    },
+    "tests/cli/test_cli_sweep.py": {
+        "test_a_finished_sweep_of_other_options_is_not_replaced_without_force",
+        "test_no_ayd_and_damper_forms",
+        "test_psd_and_modal_options",
     },
     "tests/cli/test_cli_sweep_scheduler.py": {
         "test_bad_scheduler_address_fails_fast_in_one_line",
         "test_killed_cluster_sweep_resumes_with_only_the_rest",
+        "test_sweep_on_a_cluster_equals_the_local_sweep",
     },
     "tests/cli/test_cli_vehicle.py": {
         "test_simulate",
     },
+    "tests/cli/test_cli_vehicle_studies.py": {
+        "test_every_track_option_takes_the_track_catalogue",
+    },
     "tests/comfort/test_batched.py": {
+        "test_broadcasting_and_threads",
         "test_user_page_examples_run",
     },
     "tests/comfort/test_batched_grid.py": {
+        "test_stiff_laws_against_frequency_integration",
         "test_stiff_laws_against_frequency_integration[0.11]",
     },
     "tests/comfort/test_chain.py": {
@@ -135,6 +161,7 @@ SLOW_TESTS = {
     },
     "tests/comfort/test_edge_cases.py": {
         "test_low_speed_exact_equals_frequency_integration",
+        "test_stiff_maxwell_agrees_with_frequency_and_dashpot[1000000000.0-10.0]",
         "test_very_low_speed_tends_to_the_uncorrelated_wheelset_limit",
     },
     "tests/comfort/test_equivalent_linear.py": {
@@ -144,10 +171,15 @@ SLOW_TESTS = {
         "test_closed_form_estimate_bounds_the_real_error",
         "test_former_estimate_understated_the_error",
         "test_gramian_estimate_bounds_the_real_error",
+        "test_ordinary_vehicle_is_unchanged_and_quiet",
         "test_result_above_the_tolerance_is_refused",
     },
     "tests/comfort/test_filter_cache.py": {
         "test_speed_batch_cache_is_bounded_in_bytes",
+    },
+    "tests/comfort/test_frequency_slow_poles.py": {
+        "test_frequency_method_converges_where_the_exact_method_answers[kw1]",
+        "test_frequency_method_converges_where_the_exact_method_answers[kw2]",
     },
     "tests/comfort/test_frequency_tail.py": {
         "test_frequency_agrees_with_exact_on_fast_light_modes",
@@ -160,11 +192,16 @@ SLOW_TESTS = {
         "test_new_weightings_exact_agrees_with_frequency",
     },
     "tests/comfort/test_pipeline.py": {
+        "test_a_spectrum_with_a_pole_at_the_origin_by_frequency_and_rate_form",
+        "test_exact_frequency_and_pade_agree[6 wheelsets-250.0]",
         "test_exact_frequency_and_pade_agree[6 wheelsets-60.0]",
         "test_simulation_is_keyed_by_points_and_shifts_by_the_description",
+        "test_track_transfer_error_names_an_existing_option",
     },
     "tests/comfort/test_properties.py": {
         "test_exact_equals_frequency_integration",
+        "test_passive_vehicle_is_strictly_stable",
+        "test_residue_path_equals_gramian_expm_path",
     },
     "tests/comfort/test_psd.py": {
         "test_psd_integrates_to_the_exact_variance",
@@ -204,22 +241,43 @@ SLOW_TESTS = {
         "test_wheelset_chain_matches_exact_delays",
     },
     "tests/excitation/test_measured.py": {
+        "test_fit_of_a_synthetic_profile_recovers_ore",
         "test_profile_csv",
     },
     "tests/excitation/test_tabulated.py": {
         "test_a_sharp_peak_is_fitted_without_spikes_between_the_points",
         "test_cli_shows_the_fit_error",
         "test_coverage_is_reported_and_a_mostly_uncovered_band_refused",
+        "test_higher_order_spectrum_is_fitted_stable_and_minimum_phase",
         "test_peak_table_gives_the_variance_of_the_table_itself",
     },
     "tests/io/test_fuzz_csv.py": {
         "test_acceleration_reader_on_a_corrupted_valid_record",
+        "test_acceleration_reader_on_arbitrary_bytes",
         "test_acceleration_reader_on_structured_csv",
         "test_damper_reader_on_structured_csv",
+        "test_damper_reader_round_trips_valid_files",
+    },
+    "tests/io/test_logger_csv.py": {
+        "test_mean_near_one_labelled_m_per_s2_warns",
+        "test_utf16_with_bom_and_latin1_named_or_refused",
+    },
+    "tests/io/test_signals.py": {
+        "test_every_column_in_seconds_is_a_time_base[Messzeit_sec]",
+        "test_every_column_in_seconds_is_a_time_base[elapsed [s]]",
+        "test_every_column_in_seconds_is_a_time_base[t (s)]",
+        "test_every_column_in_seconds_is_a_time_base[time_seconds]",
+        "test_every_column_in_seconds_is_a_time_base[timestamp_s]",
+        "test_non_uniform_time_base_names_the_line",
+        "test_time_column_gives_fs_and_samples",
+        "test_without_a_time_column_the_errors_suggest_time_column",
     },
     "tests/io/test_vehicle_file_lateral.py": {
         "test_empty_vehicle_file_through_the_cli_has_no_traceback",
         "test_template_has_a_lateral_table_that_stability_and_design_use",
+    },
+    "tests/lateral/test_comfort_lateral.py": {
+        "test_exact_variance_matches_frequency_integration_and_pade[120.0]",
     },
     "tests/lateral/test_describing_function.py": {
         "test_blow_off_makes_a_subcritical_branch",
@@ -260,10 +318,15 @@ SLOW_TESTS = {
     },
     "tests/studies/test_sweep_store.py": {
         "test_compression_shrinks_the_file_and_changes_no_value",
+        "test_save_and_load_of_an_in_memory_dataset",
         "test_streamed_file_equals_the_in_memory_sweep",
     },
     "tests/studies/test_threads.py": {
         "test_sweep_tasks_and_workers_use_one_blas_thread_without_environment_variables",
+    },
+    "tests/weighting/test_sperling.py": {
+        "test_wz_of_a_sinusoid_matches_sperlings_classical_formula[10.0]",
+        "test_wz_of_a_sinusoid_matches_sperlings_classical_formula[5.0]",
     },
 }
 
