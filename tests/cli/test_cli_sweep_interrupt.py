@@ -24,11 +24,14 @@ RUNS = 20
 from tests.conftest import children_of as _children  # noqa: E402
 
 
-def _one_run(out, delay: float):
+def _start(out):
     proc = subprocess.Popen([sys.executable, "-m", "ayd_ss", "sweep", *ARGV, "--out", str(out)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    t0 = time.monotonic()
+    return proc, time.monotonic()
+
+
+def _interrupt(proc, t0: float, out, delay: float):
     # both workers started and a task finished (generous: start-up alone can take 30 s on
     # a loaded machine)
     # (the cheap test first: listing /proc on every poll would compete with the sweep)
@@ -55,28 +58,38 @@ def _one_run(out, delay: float):
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 def test_ctrl_c_ends_within_2_s_with_one_line_every_time(tmp_path):
     failures = []
-    for run in range(RUNS):
-        out = tmp_path / f"s{run}.nc"
-        seconds, err, info = _one_run(out, delay=0.05 * (run % 8))
-        if seconds is None:
-            failures.append(f"run {run}: still running 30 s after SIGINT: {err!r}")
-            for w in info:
-                try:
-                    os.kill(w, signal.SIGKILL)
-                except OSError:
-                    pass
-            continue
-        code, workers = info
-        lines = err.strip().splitlines()
-        if code != 130 or seconds >= 2.0 or len(lines) != 1 \
-                or "re-run the same command to resume" not in lines[0]:
-            failures.append(f"run {run}: rc {code}, {seconds:.2f} s, stderr {err!r}")
-        left = [w for w in workers if os.path.exists(f"/proc/{w}")
-                and open(f"/proc/{w}/stat").read().rsplit(")", 1)[1].split()[0] != "Z"]
-        if left:
-            failures.append(f"run {run}: workers {left} outlived the sweep")
-            for w in left:
-                os.kill(w, signal.SIGKILL)
-        if not any(parts_dir(out).glob("chunk-*.npz")) or out.exists():
-            failures.append(f"run {run}: the finished tasks were not kept")
+    for pair in range(0, RUNS, 2):
+        # two sweeps at a time (start-up is most of a run): the second is interrupted just
+        # after the first, while its own tasks still run; both on a doubly loaded machine
+        started = [(run, *_start(tmp_path / f"s{run}.nc")) for run in (pair, pair + 1)]
+        for run, proc, t0 in started:
+            out = tmp_path / f"s{run}.nc"
+            failures += _check(run, out, *_interrupt(proc, t0, out, 0.05 * (run % 8)))
     assert not failures, "\n".join(failures)
+
+
+def _check(run: int, out, seconds, err, info) -> list[str]:
+    """What went wrong in one interrupted run, checked as soon as it has ended."""
+    failures = []
+    if seconds is None:
+        failures.append(f"run {run}: still running 30 s after SIGINT: {err!r}")
+        for w in info:
+            try:
+                os.kill(w, signal.SIGKILL)
+            except OSError:
+                pass
+        return failures
+    code, workers = info
+    lines = err.strip().splitlines()
+    if code != 130 or seconds >= 2.0 or len(lines) != 1 \
+            or "re-run the same command to resume" not in lines[0]:
+        failures.append(f"run {run}: rc {code}, {seconds:.2f} s, stderr {err!r}")
+    left = [w for w in workers if os.path.exists(f"/proc/{w}")
+            and open(f"/proc/{w}/stat").read().rsplit(")", 1)[1].split()[0] != "Z"]
+    if left:
+        failures.append(f"run {run}: workers {left} outlived the sweep")
+        for w in left:
+            os.kill(w, signal.SIGKILL)
+    if not any(parts_dir(out).glob("chunk-*.npz")) or out.exists():
+        failures.append(f"run {run}: the finished tasks were not kept")
+    return failures
