@@ -150,7 +150,6 @@ SLOW_TESTS = {
     },
     "tests/comfort/test_batched_grid.py": {
         "test_stiff_laws_against_frequency_integration",
-        "test_stiff_laws_against_frequency_integration[0.11]",
     },
     "tests/comfort/test_chain.py": {
         "test_bode_plot_works_on_the_chain_and_the_vehicle",
