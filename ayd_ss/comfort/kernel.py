@@ -345,17 +345,24 @@ def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, 
         Q = mirror[:, :, later] * R[:, :, earlier]  # (b, p, t, m)
         return (Q.transpose(0, 1, 3, 2) @ GT).transpose(0, 3, 2, 1)
 
-    q_unw = grouped(f_at[..., :nh], rho_h)  # (b, K, nh, p)
-    rows, q_mu = [], []
-    i = nh
+    # mirrored values and residues at the vehicle's poles, then at each weighting's, grouped
+    # in one pass (the weighting's poles enter its own rows only)
+    mirrors, residues, i = [f_at[..., :nh]], [rho_h], nh
+    for w in wabs:
+        nm = len(w.mu_h)
+        mirrors.append(f_at[..., i + nm:i + 2 * nm] * w.w_neg_mu)
+        residues.append(f_at[..., i:i + nm] * w.rw_h)
+        i += 2 * nm
+    q_all = grouped(np.concatenate(mirrors, axis=3), np.concatenate(residues, axis=3))
+    q_unw = q_all[:, :, :nh]  # (b, K, nh, p)
+    rows, q_mu, i = [], [], nh
     for w in wabs:
         # weighted: the vehicle poles' weights times W(lam) W(-lam)
         wfac = w.at(lam_h) * w.at(-lam_h)  # (b, nh)
         rows.append(q_unw * wfac[:, None, :, None])
         nm = len(w.mu_h)
-        q_mu.append(grouped(f_at[..., i + nm:i + 2 * nm] * w.w_neg_mu,
-                            f_at[..., i:i + nm] * w.rw_h).reshape(nb, K * nm, npt))
-        i += 2 * nm
+        q_mu.append(q_all[:, :, i:i + nm].reshape(nb, K * nm, npt))
+        i += nm
     if unweighted:
         rows.append(q_unw)
     q_vehicle = np.concatenate(rows, axis=3).reshape(nb, K * nh, -1)
