@@ -346,6 +346,16 @@ def nmv_many(
         Naming the first argument out of range, or for a ``vehicle`` with a nonlinear
         damper (its linear model depends on the speed and the track: use
         :func:`ayd_ss.evaluate` for it).
+    NumericalAccuracyError
+        Naming the first configuration whose result neither the closed form nor its
+        per-configuration route can vouch for (error estimate above
+        ``ayd_ss.options.get_options().accuracy_limit``).
+
+    Warns
+    -----
+    NumericalAccuracyWarning
+        Once, counting the configurations whose error estimate is within a factor 10 of
+        that tolerance.
 
     Examples
     --------
