@@ -98,7 +98,7 @@ def optimal_design(
     alpha_deg: float = 10.0,
     speeds_kmh=300.0,
     weights=None,
-    point: str = "center",
+    point: str = "C",
     bounds: dict | None = None,
     track="low",
     params: VehicleParameters | None = None,
@@ -122,8 +122,9 @@ def optimal_design(
     weights : array_like, optional
         Weight of each speed (>= 0, not all zero; normalised to sum 1). Equal by default.
     point : str
-        A point name of the vehicle (``C, B1, B2`` on the reference) or one of the
-        aliases ``center, front, rear`` of those it has.
+        A point name of the vehicle (``C``, the default, ``B1``, ``B2`` on the reference) or
+        one of the aliases ``center, front, rear`` of those it has; the result names the
+        point by the vehicle's own name.
     bounds : dict, optional
         ``name -> (lo, hi)``; defaults :data:`DEFAULT_BOUNDS`. The start must lie inside.
     track, weighting
@@ -176,7 +177,8 @@ def optimal_design(
     one_of("method", method, ["L-BFGS-B", "trust-constr"])
     template = template_vehicle(vehicle, params, "optimal_design")
     params = template.params
-    point_rows([p.name for p in template.description.points], (point,), "point")
+    names = [p.name for p in template.description.points]
+    point = names[point_rows(names, (point,), "point")[0]]  # the canonical name
     speeds_kmh_to_ms(speeds_kmh, "speeds_kmh")  # the one speed check: (0, 600] km/h
     sp = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
     if weights is None:

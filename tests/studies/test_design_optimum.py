@@ -14,6 +14,7 @@ def test_one_dimensional_matches_optimal_damping():
     opt = optimal_design(vary=("c",), k=1e7, speeds_kmh=300.0, point="center")
     ref = optimal_damping(1e7, speed_kmh=300.0, point="center", rtol=1e-5)
     assert opt.x["c"] == pytest.approx(ref.c, rel=1e-4)
+    assert opt.point == ref.point == "C"  # the alias in, the canonical name out
     assert opt.objective == pytest.approx(ref.nmv, rel=1e-9)
     assert opt.at_bound == {"c": None}
     # stationary: dNMV/dlog10(c) ~ 0 (NMV ~ 1.8; a 1 % change of c moves it ~1e-5)
@@ -24,6 +25,7 @@ def test_rear_point_one_dimensional():
     opt = optimal_design(vary=("c",), k=5e6, point="rear")
     ref = optimal_damping(5e6, point="rear", rtol=1e-5)
     assert opt.x["c"] == pytest.approx(ref.c, rel=1e-4)
+    assert opt.point == "B2"
 
 
 def test_k_and_c_jointly_is_a_kkt_point():
