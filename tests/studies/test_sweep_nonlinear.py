@@ -202,3 +202,17 @@ def test_a_linearisation_that_fails_is_a_status_not_a_number(monkeypatch):
     for name in ("nmv", "rms", "wz", "rms_unweighted", "c_eq", "sigma_v", "estimated_error"):
         assert bad[name].isnull().all() and good[name].notnull().all(), name
     assert good.status.item() == "ok"
+
+
+def test_report_captions_say_a_nonlinear_damper_is_equivalent_linear():
+    """Figs 16-17 of a report with a nonlinear user damper say how it was computed; a
+    linear one's captions do not."""
+    from ayd_ss.studies.report.figures import linearisation_note
+
+    law = {"k_s": 1e7, "c1": 5e5, "c2": 5e4, "v0": 0.01}
+    nonlinear = sweep([300.0], damper="bilinear", damper_params=law, psd_f_hz=[1.0],
+                      nmv=False, jobs=1)
+    linear = sweep([300.0], k=[1e7], c=[5e5], alpha_deg=[10.0], psd_f_hz=[1.0], nmv=False,
+                   jobs=1)
+    assert "equivalent linearisation" in linearisation_note(nonlinear)
+    assert linearisation_note(linear) == ""

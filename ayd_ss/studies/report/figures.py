@@ -173,6 +173,15 @@ def nmv_versus_c(vc, t3, c_grid, ctx: FigureContext):
                  "dots: Table 3 optima; dashed: without anti-yaw dampers.")
 
 
+def linearisation_note(ds) -> str:
+    """What a caption adds for a dataset of a nonlinear damper (its sweep's
+    ``method="equivalent-linear"``); empty otherwise."""
+    if ds.attrs.get("method") != "equivalent-linear":
+        return ""
+    return ("; the nonlinear damper by Gaussian equivalent linearisation at each speed "
+            "(its c_eq, sigma_v and estimated_error are in the data file)")
+
+
 def user_damper_index(user, sp, sp0, label: str, ctx: FigureContext):
     """Fig. 16: the user damper's ride index versus speed against the reference Maxwell."""
     lab, index = ctx.lab, ctx.lab["name"]
@@ -192,7 +201,8 @@ def user_damper_index(user, sp, sp0, label: str, ctx: FigureContext):
                  r"$\alpha$ = 10°")
     return fig, (f"{lab['text']} at {ctx.pts_txt} versus speed ({ctx.step_txt}), user "
                  f"anti-yaw damper {label}, alpha = 10 deg; dotted: Maxwell k = 1e7 N/m, "
-                 f"c = 5e5 N s/m; dashed: without anti-yaw dampers; {ctx.track_txt}.")
+                 f"c = 5e5 N s/m; dashed: without anti-yaw dampers; {ctx.track_txt}"
+                 f"{linearisation_note(user)}.")
 
 
 def user_damper_psd(user_psd, none, label: str, ctx: FigureContext):
@@ -209,7 +219,7 @@ def user_damper_psd(user_psd, none, label: str, ctx: FigureContext):
                  r"$\alpha$ = 10°")
     return fig, (f"Acceleration PSD at {ctx.pts_txt}, 300 km/h, user anti-yaw damper "
                  f"{label}, alpha = 10 deg; dashed: without anti-yaw dampers; "
-                 f"{ctx.track_txt}.")
+                 f"{ctx.track_txt}{linearisation_note(user_psd)}.")
 
 
 def design_map_figure(ds):
