@@ -330,6 +330,11 @@ SLOW_TESTS = {
 }
 
 
+COLLECTED: dict[str, set[str]] = {}
+"""Every collected test by file, before the tiers deselect any (read by
+tests/test_slow_list.py)."""
+
+
 def pytest_collection_modifyitems(config, items):
     """Mark the slow tier (see :data:`SLOW_FILES` and :data:`SLOW_TESTS`)."""
     for item in items:
@@ -338,6 +343,7 @@ def pytest_collection_modifyitems(config, items):
         except ValueError:  # a test outside the repository
             continue
         name = getattr(item, "originalname", None) or item.name
+        COLLECTED.setdefault(path, set()).update((name, item.name))
         slow = SLOW_TESTS.get(path, ())
         if path in SLOW_FILES or name in slow or item.name in slow:
             item.add_marker(pytest.mark.slow)
