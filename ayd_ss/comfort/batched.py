@@ -62,13 +62,14 @@ import numpy as np
 from .._deprecation import renamed_keywords
 from .._threads import one_blas_thread
 from .._units import kmh_to_ms, speeds_kmh_to_ms
-from .._validation import NumericalAccuracyError, NumericalAccuracyWarning, positive_int
+from .._validation import NumericalAccuracyError, positive_int
 from ..dampers import Maxwell
 from ..options import DEFAULT_POLICY, get_options
 from ..weighting.filters import WEIGHTINGS
 from .closed_form import (
     accuracy_verdict,
     closed_form_applies,
+    counted_accuracy_warnings,
     run_blocks,
     track_coefficients,
     warn_accuracy,
@@ -255,16 +256,11 @@ def batch_variances(speed_ms, k, c, alpha, *, vehicle=None, track="low",
 
     ok &= k / c < FAST_RATE
     warned = ok & (accuracy_verdict(est, policy) == 1)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", NumericalAccuracyWarning)
+    with counted_accuracy_warnings() as held:  # one warning per robust configuration
         for i in np.flatnonzero(~ok):  # the robust path, one configuration at a time
             var[i] = _robust(t, float(k[i]), float(c[i]), float(alpha[i]),
                              float(speed_ms[i]), spec, weighting)
-    warned_robust = sum(issubclass(w.category, NumericalAccuracyWarning) for w in caught)
-    for w in caught:
-        if not issubclass(w.category, NumericalAccuracyWarning):
-            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-    warn_accuracy(int(warned.sum()) + warned_robust, N, policy)
+    warn_accuracy(int(warned.sum()) + len(held), N, policy)
     return var, ~ok
 
 

@@ -24,8 +24,8 @@ cache                                                  what it saves
 ``dampers.passivity._cached_is_passive``               the exact passivity test per law
 ``dampers.passivity._field_names``                     dataclass field names per law class
 ``comfort.template.maxwell_batch``, ``reduced_batch``  the batch templates of ``nmv_many``
-``comfort.kernel._pair_terms``,                        index pairs and their grouping by
-``comfort.kernel._correlation_terms`` (16)             wheelset distance
+``comfort.kernel._correlation_terms`` (16)             index pairs and their grouping by
+                                                       wheelset distance
 ``comfort.batched._no_damper_model``                   the no-damper model per weighting
 ``Vehicle.description``, ``Vehicle.matrices``          per vehicle (``cached_property``;
                                                        they go with the vehicle)
@@ -139,7 +139,6 @@ CACHES = (
     ("ayd_ss.dampers.passivity", "_field_names"),
     ("ayd_ss.comfort.template", "maxwell_batch"),
     ("ayd_ss.comfort.template", "reduced_batch"),
-    ("ayd_ss.comfort.kernel", "_pair_terms"),
     ("ayd_ss.comfort.kernel", "_correlation_terms"),
     ("ayd_ss.comfort.batched", "_no_damper_model"),
     ("ayd_ss._threads", "_controller"),  # the BLAS thread controller (one per process)

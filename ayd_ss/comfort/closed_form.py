@@ -14,13 +14,15 @@ from __future__ import annotations
 
 import warnings
 from concurrent.futures import ThreadPoolExecutor
+from contextlib import contextmanager
 
 import numpy as np
 
 from .._validation import NumericalAccuracyWarning
 from ..options import Policy
 
-__all__ = ["error_estimate", "accuracy_verdict", "warn_accuracy", "vehicle_ok", "track_ok",
+__all__ = ["error_estimate", "accuracy_verdict", "warn_accuracy", "counted_accuracy_warnings",
+           "vehicle_ok", "track_ok",
            "track_filter", "closed_form_applies", "track_coefficients", "run_blocks"]
 
 
@@ -126,6 +128,25 @@ def warn_accuracy(n: int, total: int, policy: Policy, stacklevel: int = 4) -> No
                       f"of a variance) within a factor 10 of the tolerance accuracy_limit="
                       f"{policy.accuracy_limit:g}: check them with method='frequency'",
                       NumericalAccuracyWarning, stacklevel=stacklevel)
+
+
+@contextmanager
+def counted_accuracy_warnings():
+    """Hold back the :class:`~ayd_ss.NumericalAccuracyWarning` of a block (a batch reports
+    them once, :func:`warn_accuracy`) and pass every other warning on.
+
+    Yields a list that, after the block, holds the accuracy warnings it held back. Not
+    thread-safe (``warnings.catch_warnings``): for the robust per-configuration loops.
+    """
+    held: list = []
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        yield held
+    for w in caught:
+        if issubclass(w.category, NumericalAccuracyWarning):
+            held.append(w)
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
 
 
 def track_filter(a1: np.ndarray, a2: np.ndarray, policy: Policy):

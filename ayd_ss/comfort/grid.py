@@ -8,7 +8,6 @@ recomputed by the robust route of that one configuration and flagged.
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,13 +15,14 @@ import numpy as np
 from .._deprecation import renamed_keywords
 from .._threads import one_blas_thread
 from .._units import speeds_ms
-from .._validation import NumericalAccuracyWarning, one_of, positive_int
+from .._validation import one_of, positive_int
 from ..dampers import Maxwell
 from ..options import get_options
 from ..weighting.filters import WEIGHTINGS
 from .closed_form import (
     accuracy_verdict,
     closed_form_applies,
+    counted_accuracy_warnings,
     run_blocks,
     track_coefficients,
     warn_accuracy,
@@ -188,11 +188,9 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
     fallback = ~ok
     status = np.full((nv, ns), "ok", dtype=object)
     n_warned = int(np.count_nonzero(ok.any(axis=1) & (accuracy_verdict(est, policy) == 1)))
-    others = []
     for i in np.flatnonzero(fallback.any(axis=1)):  # the robust path, one vehicle each
         idx = np.flatnonzero(fallback[i])
-        with warnings.catch_warnings(record=True) as caught:  # (no threads run here)
-            warnings.simplefilter("always")
+        with counted_accuracy_warnings() as held:  # (no threads run here)
             try:
                 model_in = layout.model(Maxwell(float(k[i]), float(c[i])), float(alpha[i]))
                 for w, name in enumerate(weightings):
@@ -205,11 +203,7 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
                 weighted[:, i, idx] = np.nan
                 unweighted[i, idx] = np.nan
                 status[i, idx] = _one_line(exc)
-        # one summary of the accuracy warnings (per configuration), the others as they came
-        n_warned += any(issubclass(w.category, NumericalAccuracyWarning) for w in caught)
-        others += [w for w in caught if not issubclass(w.category, NumericalAccuracyWarning)]
-    for w in others:
-        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+        n_warned += bool(held)  # one summary counts each configuration once
     warn_accuracy(n_warned, nv, policy, stacklevel=3)
     return GridVariances(weighted, unweighted, fallback, status.astype(str), t.points,
                          weightings)

@@ -147,12 +147,7 @@ class ModalStack:
     terms: tuple
     poles: np.ndarray
     policy: Policy
-    usable: np.ndarray = None  # accepted and error <= policy.accuracy_limit (b,)
-
-    def __post_init__(self) -> None:
-        if self.usable is None:
-            object.__setattr__(self, "usable", self.accepted
-                               & (self.error <= self.policy.accuracy_limit))
+    usable: np.ndarray
 
     @property
     def npoints(self) -> int:
@@ -171,8 +166,6 @@ class SpeedParts:
     sr: np.ndarray  # (bs, s, 4): -a1, -a2, a1, a2
     ex_m: np.ndarray  # (bs, s, 2, nw, nw): the track-pole terms' weights
     tau: np.ndarray  # (bs, s, K): delays of the distinct distances
-    plan: tuple
-    clip: float
     weightings: tuple  # per weighting: (X_m (bs, s, K nm), Wr (bs, s, 4))
     terms: tuple
     filt: tuple  # closed_form.track_filter of a1, a2
@@ -187,10 +180,11 @@ class SpeedParts:
 
 
 @lru_cache(maxsize=16)
-def _pair_terms(distances: tuple[float, ...]):
-    """(later, earlier, weight) of the correlation terms: each pair once with weight 2
-    when the distances differ (the later wheelset is the same at every speed), both orders
-    with weight 1 when they are equal, and the diagonal with weight 1."""
+def _correlation_terms(key: bytes):
+    x = np.frombuffer(key, float)
+    distances = x.tolist()
+    # each pair once with weight 2 when its distances differ (the later wheelset is the
+    # same at every speed), both orders with weight 1 when they are equal, the diagonal
     later, earlier, weight = [], [], []
     nw = len(distances)
     for a in range(nw):
@@ -207,13 +201,7 @@ def _pair_terms(distances: tuple[float, ...]):
     later += list(range(nw))
     earlier += list(range(nw))
     weight += [1.0] * nw
-    return np.array(later), np.array(earlier), np.array(weight)
-
-
-@lru_cache(maxsize=16)
-def _correlation_terms(key: bytes):
-    x = np.frombuffer(key, float)
-    later, earlier, weight = _pair_terms(tuple(x.tolist()))
+    later, earlier, weight = np.array(later), np.array(earlier), np.array(weight)
     D = np.abs(x[later] - x[earlier])
     u, inv = np.unique(D, return_inverse=True)
     G = np.zeros((len(u), len(later)))
@@ -372,8 +360,10 @@ def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, 
     error = _cf.error_estimate(lam_h, cond)
     poles = np.concatenate([lam_h, *(np.broadcast_to(mu, (nb, len(mu))) if nb > 1
                                      else mu[None] for mu in mus)], axis=1)
+    error = np.atleast_1d(error)
     return ModalStack(lam, lam_h, om_v, rho_h, d, q_vehicle, tuple(q_mu), tuple(wabs),
-                      unweighted, accepted, np.atleast_1d(error), terms, poles, policy)
+                      unweighted, accepted, error, terms, poles, policy,
+                      accepted & (error <= policy.accuracy_limit))
 
 
 def stack_eig(A: np.ndarray, blocks=()):
@@ -535,8 +525,8 @@ def speed_parts(speeds, g, a1, a2, distances, wabs, policy: Policy) -> SpeedPart
             Wr = w.at(sr).real  # (bs, s, 4): W at -a1, -a2, a1, a2
             per_w.append((X_m.reshape(bs, ns, -1), Wr[..., :2] * Wr[..., 2:]))
     squares = tuple((x * x)[0][:, None] if bs == 1 else (x * x)[..., None] for x in (g, a1, a2))
-    out = SpeedParts(g, a1, a2, squares, sr, ex_m, tau, terms[6], terms[7], tuple(per_w),
-                     terms, _cf.track_filter(a1, a2, policy))
+    out = SpeedParts(g, a1, a2, squares, sr, ex_m, tau, tuple(per_w), terms,
+                     _cf.track_filter(a1, a2, policy))
     for x in (out.sr, out.ex_m, out.tau, *squares, *out.filt,
               *(x for w in per_w for x in w)):
         x.flags.writeable = False
@@ -591,7 +581,7 @@ def delayed_variances(stack: ModalStack, sp: SpeedParts):
 
 
 def _delayed_variances(stack: ModalStack, sp: SpeedParts):
-    plan, clip = sp.plan, sp.clip
+    plan, clip = sp.terms[6], sp.terms[7]
     nb, npt, nw, nh = stack.rho_h.shape
     bs, ns = sp.g.shape
     K = sp.tau.shape[2]

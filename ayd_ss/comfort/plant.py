@@ -126,14 +126,20 @@ class Plant:
     states: tuple[str, ...]
 
     @classmethod
+    def of(cls, A, B, Ca, Da, points, wheelsets, positions, states) -> Plant:
+        """A plant of given matrices (read-only views), names and wheelset positions (m,
+        front first; the distances behind the leading one follow)."""
+        return cls(_ro(A), _ro(B), _ro(Ca), _ro(Da), tuple(points), tuple(wheelsets),
+                   _distances(tuple(positions)), tuple(states))
+
+    @classmethod
     def from_matrices(cls, m: StateSpaceMatrices, desc: VehicleDescription) -> Plant:
         """The plant of assembled matrices ``m`` of the description ``desc``."""
         npt = len(desc.points)
         if not desc.wheelset_positions:
             desc.wheelset_distances  # noqa: B018 - raises the description's own message
-        return cls(_ro(m.A), _ro(m.B), _ro(m.C[:npt]), _ro(m.D[:npt]),
-                   tuple(p.name for p in desc.points), tuple(desc.wheelsets),
-                   _distances(tuple(desc.wheelset_positions)), tuple(m.states))
+        return cls.of(m.A, m.B, m.C[:npt], m.D[:npt], (p.name for p in desc.points),
+                      desc.wheelsets, desc.wheelset_positions, m.states)
 
     @classmethod
     def from_vehicle(cls, vehicle: Vehicle) -> Plant:

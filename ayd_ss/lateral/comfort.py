@@ -93,17 +93,9 @@ def lateral_plant(vehicle: LateralVehicle, speed: float) -> Plant:
         raise AssertionError("carbody acceleration has a direct feed-through")  # by design
     Bz = np.zeros((A.shape[0], 2 * nw))
     Bz[:, :nw] = B
-    Dz = np.zeros((npt, 2 * nw))
-    x = np.array(vehicle.params.wheelset_positions, dtype=float)
-    return Plant(_ro(A), _ro(Bz), _ro(C[:npt].copy()), _ro(Dz), POINTS,
-                 tuple(f"w{j + 1}" for j in range(nw)), _ro(x[0] - x),
-                 tuple(vehicle.state_names))
-
-
-def _ro(a: np.ndarray) -> np.ndarray:
-    a = np.asarray(a, dtype=float)
-    a.flags.writeable = False
-    return a
+    return Plant.of(A, Bz, C[:npt], np.zeros((npt, 2 * nw)), POINTS,
+                    (f"w{j + 1}" for j in range(nw)), vehicle.params.wheelset_positions,
+                    vehicle.state_names)
 
 
 def lateral_variances(vehicle: LateralVehicle, speed: float,
