@@ -61,7 +61,6 @@ import numpy as np
 
 from .._deprecation import renamed_keywords
 from .._threads import one_blas_thread
-from .._units import kmh_to_ms, speeds_kmh_to_ms
 from .._validation import NumericalAccuracyError, positive_int
 from ..dampers import Maxwell
 from ..options import DEFAULT_POLICY, get_options
@@ -77,6 +76,7 @@ from .closed_form import (
 from .grid import GridVariances, grid_variances
 from .kernel import delayed_variances, speed_parts, stack_modal
 from .model import ComfortModel, _wab_modal, as_spectrum, nmv_from_rms
+from .operating_point import OperatingPoint
 from .prepared import BATCH_INSTEAD, refuse_nonlinear
 from .template import (
     DescribedLayout,
@@ -173,15 +173,12 @@ def _index(index: str):
     return ix.weighting, np.vectorize(ix.from_rms, otypes=[float])
 
 
-def _speeds_kmh(speed_kmh) -> np.ndarray:
-    """Speeds of any shape in km/h, by the one speed check of the public edge
-    (:func:`ayd_ss._units.kmh_to_ms`, :func:`~ayd_ss._units.speeds_kmh_to_ms`)."""
-    if np.ndim(speed_kmh) == 0:
-        kmh_to_ms(speed_kmh)
-        return np.asarray(float(speed_kmh))
-    x = np.asarray(speed_kmh, dtype=float)
-    speeds_kmh_to_ms(x.ravel(), "speed_kmh")
-    return x
+def _speeds_kmh(speed_kmh, track, weighting) -> tuple[OperatingPoint, tuple[int, ...]]:
+    """The one conversion of the speeds (any shape, km/h), track and weighting: the
+    operating point of the flattened speeds, and their shape."""
+    shape = np.shape(speed_kmh)
+    flat = speed_kmh if not shape else np.ravel(speed_kmh)
+    return OperatingPoint.from_kmh(flat, track, weighting, name="speed_kmh"), shape
 
 
 def _checked(name, x, lo, hi, lo_open, what):
@@ -259,23 +256,24 @@ def batch_variances(speed_ms, k, c, alpha, *, vehicle=None, track="low",
     with counted_accuracy_warnings() as held:  # one warning per robust configuration
         for i in np.flatnonzero(~ok):  # the robust path, one configuration at a time
             var[i] = _robust(t, float(k[i]), float(c[i]), float(alpha[i]),
-                             float(speed_ms[i]), spec, weighting)
+                             OperatingPoint(speed_ms[i:i + 1], spec, weighting))
     warn_accuracy(int(warned.sum()) + len(held), N, policy)
     return var, ~ok
 
 
-def _robust(t, k, c, alpha, speed, spec, weighting):
-    """Weighted variances of one configuration by the per-configuration route: its own
-    assembly (the layout's model) and :class:`ComfortModel` (the closed form on a stack of
-    one, else Gramian + ``expm``, with the exact method's error estimate)."""
+def _robust(t, k, c, alpha, point: OperatingPoint):
+    """Weighted variances of one configuration at the one speed of ``point`` by the
+    per-configuration route: its own assembly (the layout's model) and
+    :class:`ComfortModel` (the closed form on a stack of one, else Gramian + ``expm``,
+    with the exact method's error estimate)."""
     law = Maxwell(k, c)
     try:
-        return ComfortModel(t.layout.model(law, alpha), weighting=weighting).variances(
-            speed, spec)[0]
+        return ComfortModel(t.layout.model(law, alpha), weighting=point.weighting
+                            ).variances_at(point)[0][0]
     except NumericalAccuracyError as exc:
         raise NumericalAccuracyError(
             f"configuration k={k:g}, c={c:g}, alpha={math.degrees(alpha):g} deg at "
-            f"{speed * 3.6:g} km/h: {exc}") from None
+            f"{float(point.speeds[0]) * 3.6:g} km/h: {exc}") from None
 
 
 @renamed_keywords(workers="jobs")
@@ -419,7 +417,7 @@ def nmv_many_result(
     if weighting not in WEIGHTINGS:  # pragma: no cover - registry consistency
         raise ValueError(f"index {index!r} needs weighting {weighting!r}, not available")
     jobs = positive_int("jobs", jobs)
-    sp = _speeds_kmh(speed_kmh)
+    point, sp_shape = _speeds_kmh(speed_kmh, track, weighting)
     kk = _checked("k", k, 0.0, math.inf, True, "finite values > 0 (N/m)")
     cc = _checked("c", c, 0.0, math.inf, True, "finite values > 0 (N s/m)")
     al = _checked("alpha_deg", alpha_deg, 0.0, 90.0, False, "angles in [0, 90] deg")
@@ -428,19 +426,20 @@ def nmv_many_result(
         raise ValueError(f"anti_yaw={anti_yaw!r} is not allowed: expected booleans")
     refuse_nonlinear(vehicle, "nmv_many", BATCH_INSTEAD)
     layout = as_layout(vehicle)
-    shape = np.broadcast_shapes(sp.shape, kk.shape, cc.shape, al.shape, ay.shape)
-    sp, kk, cc, al, ay = (np.broadcast_to(x, shape).ravel() for x in (sp, kk, cc, al, ay))
+    v_ms = point.speeds.reshape(sp_shape)
+    shape = np.broadcast_shapes(sp_shape, kk.shape, cc.shape, al.shape, ay.shape)
+    v_ms, kk, cc, al, ay = (np.broadcast_to(x, shape).ravel()
+                            for x in (v_ms, kk, cc, al, ay))
     t = maxwell_batch(layout)
-    v_ms = sp / 3.6
-    var = np.empty((len(sp), len(t.points)))
-    fb = np.zeros(len(sp), bool)
+    var = np.empty((len(v_ms), len(t.points)))
+    fb = np.zeros(len(v_ms), bool)
     if ay.any():
         var[ay], fb[ay] = batch_variances(v_ms[ay], kk[ay], cc[ay], np.radians(al[ay]),
-                                          vehicle=layout, track=track,
+                                          vehicle=layout, track=point.spectrum,
                                           weighting=weighting, jobs=jobs)
     if not ay.all():  # no dampers: one vehicle, batched over speeds
         m = _no_damper_model(layout, weighting, get_options())
-        var[~ay] = m.variances_batch(v_ms[~ay], track)[0]
+        var[~ay] = m.variances_at(OperatingPoint(v_ms[~ay], point.spectrum, weighting))[0]
     rms = np.sqrt(var)
     values = from_rms(rms).reshape(shape + (len(t.points),))
     return BatchResult(values, rms.reshape(values.shape), fb.reshape(shape), t.points,

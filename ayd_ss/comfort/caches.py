@@ -7,7 +7,7 @@ times:
 =====================================================  =====================================
 cache                                                  what it saves
 =====================================================  =====================================
-``comfort.model._preset_spectrum`` (8)                 the ``"low"``/``"high"`` spectra
+``comfort.operating_point._preset_spectrum`` (8)       the ``"low"``/``"high"`` spectra
 ``comfort.prepared.weighting_modal`` (8)               ``Wab`` matrices and modal form per
                                                        weighting (an eigendecomposition)
 ``comfort.methods.exact._speed_parts`` (64 MB)         the kernel's track-filter and delay
@@ -124,7 +124,7 @@ def byte_bounded(max_bytes: int):
     return wrap
 
 CACHES = (
-    ("ayd_ss.comfort.model", "_preset_spectrum"),
+    ("ayd_ss.comfort.operating_point", "_preset_spectrum"),
     ("ayd_ss.comfort.prepared", "weighting_modal"),
     ("ayd_ss.comfort.methods.exact", "_speed_parts"),
     ("ayd_ss.comfort.plant", "_distances"),

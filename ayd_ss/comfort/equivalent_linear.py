@@ -36,7 +36,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._units import kmh_to_ms
 from .._validation import ConvergenceError, positive
 from ..dampers.blow_off import NonlinearDamper
 from ..dampers.nonlinear_dynamics import (
@@ -48,12 +47,14 @@ from ..dampers.nonlinear_dynamics import (
 from ..model.assembly import assemble
 from ..model.elements import VehicleDescription
 from ..model.vehicle import Vehicle
-from .model import ComfortModel, NMVResult, PointComfort, as_spectrum, comfort_class, nmv_from_rms
+from .model import ComfortModel, NMVResult, PointComfort, comfort_class, nmv_from_rms
+from .operating_point import OperatingPoint
 from .plant import Plant, PointMap
 
 __all__ = ["TOLERANCE", "ANDERSON_MEMORY", "WARN_ERROR", "ERROR_TABLE", "KNEE_EXPONENT",
            "EquivalentLinearWarning", "DamperLinearisation", "Linearisation", "linearise",
-           "equivalent_linear_nmv", "estimated_error", "accuracy_warning", "has_nonlinear"]
+           "linearise_at", "equivalent_linear_nmv", "equivalent_linear_at", "estimated_error",
+           "accuracy_warning", "has_nonlinear"]
 
 TOLERANCE = 1e-5
 """Default relative tolerance on every ``c_eq`` at the fixed point."""
@@ -311,16 +312,28 @@ def linearise(
     >>> 5e4 < lin.dampers["ayd_front_outer"].c_eq < 5e5
     True
     """
+    return linearise_at(vehicle, OperatingPoint.from_kmh(speed_kmh, track, weighting),
+                        tol=tol, max_iterations=max_iterations)
+
+
+def linearise_at(
+    vehicle: Vehicle | VehicleDescription,
+    point: OperatingPoint,
+    *,
+    tol: float = TOLERANCE,
+    max_iterations: int = MAX_ITERATIONS,
+) -> Linearisation:
+    """:func:`linearise` at a checked operating point of one speed (its track and
+    weighting)."""
     t0 = time.perf_counter()
-    V = kmh_to_ms(speed_kmh)
     tol = positive("tol", tol)
-    spec = as_spectrum(track)
+    weighting = point.weighting
     desc = _description(vehicle)
     laws = nonlinear_elements(desc)
     names = list(laws)
     if not names:
-        cm = ComfortModel(desc, weighting=weighting)
-        var = cm.variances(V, spec)
+        vw, vu = ComfortModel(desc, weighting=weighting).variances_at(point)
+        var = (vw[0], vu[0])
         return Linearisation(desc, {}, 1, tol, var, time.perf_counter() - t0)
     law_list = [laws[n] for n in names]
     npt = len(desc.points)
@@ -328,8 +341,8 @@ def linearise(
     vp = _VelocityPlant(desc, names, law_list)
 
     def evaluate(c: np.ndarray):
-        cm = ComfortModel(vp.plant(c), weighting=weighting)
-        vw, vu = cm.variances(V, spec)
+        vw, vu = ComfortModel(vp.plant(c), weighting=weighting).variances_at(point)
+        vw, vu = vw[0], vu[0]
         sig = np.sqrt(vu[npt:])
         g = np.array([_gaussian(law, s) for law, s in zip(law_list, sig.tolist())])
         return g, sig, (vw[:npt], vu[:npt])
@@ -346,7 +359,8 @@ def linearise(
         if it >= max_iterations:
             raise ConvergenceError(
                 f"equivalent linearisation did not converge in {max_iterations} iterations "
-                f"(relative change of c_eq {err:.2e} > tol={tol:g}) at {speed_kmh:g} km/h")
+                f"(relative change of c_eq {err:.2e} > tol={tol:g}) at "
+                f"{float(point.speeds_kmh[0]):g} km/h")
         xn = acc.step(np.log(c), np.log(g))
         c = np.exp(xn)
     lin = with_laws(desc, {n: law.equivalent(float(ci)) for n, law, ci in zip(names, law_list, c)})
@@ -418,7 +432,21 @@ def equivalent_linear_nmv(
     >>> res.method, "ayd_rear_outer" in res.info["equivalent_linear"]["dampers"]
     ('equivalent-linear', True)
     """
-    lin = linearise(vehicle, speed_kmh, track, weighting=weighting, tol=tol)
+    return equivalent_linear_at(vehicle, OperatingPoint.from_kmh(speed_kmh, track, weighting),
+                                tol=tol, warn=warn, stacklevel=3)
+
+
+def equivalent_linear_at(
+    vehicle: Vehicle | VehicleDescription,
+    point: OperatingPoint,
+    *,
+    tol: float = TOLERANCE,
+    warn: bool = True,
+    stacklevel: int = 4,
+) -> NMVResult:
+    """:func:`equivalent_linear_nmv` at a checked operating point of one speed
+    (``stacklevel`` of the warning: by default the caller of :func:`ayd_ss.evaluate`)."""
+    lin = linearise_at(vehicle, point, tol=tol)
     vw, vu = lin.variances
     pts = PointMap()
     for p, w, u in zip(lin.description.points, vw.tolist(), vu.tolist()):
@@ -430,7 +458,6 @@ def equivalent_linear_nmv(
     if msg is not None:
         info["warning"] = msg
         if warn:
-            warnings.warn(msg, EquivalentLinearWarning, stacklevel=2)
-    A = getattr(as_spectrum(track), "A", None)
-    return NMVResult(pts, float(speed_kmh), None if A is None else float(A),
-                     "equivalent-linear", weighting, info)
+            warnings.warn(msg, EquivalentLinearWarning, stacklevel=stacklevel)
+    kmh = point.speed_kmh if point.speed_kmh is not None else float(point.speeds_kmh[0])
+    return NMVResult(pts, kmh, point.A, "equivalent-linear", point.weighting, info)

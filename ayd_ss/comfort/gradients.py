@@ -33,13 +33,12 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from .._units import kmh_to_ms
 from .._validation import UnstableSystemError, check_stable, in_range, one_of, positive
 from ..dampers import Maxwell
 from ..model.parameters import VehicleParameters
 from ..model.vehicle import Vehicle
-from ..weighting.filters import WEIGHTINGS
-from .model import Z95, _wab_modal, as_spectrum
+from .model import Z95, _wab_modal
+from .operating_point import OperatingPoint, user_point
 from .plant import REFERENCE_POINTS, Plant
 from .prepared import BATCH_INSTEAD, refuse_nonlinear
 from .robust import WeightedChain
@@ -202,7 +201,7 @@ def template_vehicle(vehicle, params, fname: str = "nmv_gradient") -> Vehicle:
 
 
 def nmv_gradient(
-    speed_kmh: float,
+    speed_kmh: float | OperatingPoint,
     *,
     k: float = 1e7,
     c: float = 5e5,
@@ -210,16 +209,17 @@ def nmv_gradient(
     wrt=DAMPER_PARAMETERS,
     params: VehicleParameters | None = None,
     vehicle: Vehicle | None = None,
-    track="low",
-    weighting: str = "en12299",
+    track=None,
+    weighting: str | None = None,
     points=None,
 ) -> Gradient:
     """NMV_z, the weighted variance and their analytic gradients (exact delays).
 
     Parameters
     ----------
-    speed_kmh : float
-        km/h, in (0, 600].
+    speed_kmh : float or OperatingPoint
+        km/h, in (0, 600]; or an :class:`~ayd_ss.comfort.operating_point.OperatingPoint`
+        of one speed (with its track and weighting, then not given here).
     k, c : float
         Maxwell anti-yaw damper stiffness (N/m) and damping (N s/m), > 0.
     alpha_deg : float
@@ -236,10 +236,11 @@ def nmv_gradient(
         anti-yaw damper and angle are replaced** by the Maxwell ``(k, c, alpha_deg)``
         being differentiated, as in :func:`ayd_ss.comfort.batched.nmv_many`; the
         :data:`AFFINE_FIELDS` are differentiated on its parameters, carbody and points.
-    track : str, float or TrackSpectrum
-        A spectrum with ``shaping_matrices`` (a stationary displacement).
-    weighting : str
-        A name of :data:`ayd_ss.weighting.filters.WEIGHTINGS`.
+    track : str, float or TrackSpectrum, optional
+        A spectrum with ``shaping_matrices`` (a stationary displacement); ``"low"`` when
+        None.
+    weighting : str, optional
+        A name of :data:`ayd_ss.weighting.filters.WEIGHTINGS` (``"en12299"`` when None).
     points : sequence of str, optional
         Only these points: the vehicle's point names (``C, B1, B2`` by default), or the
         aliases ``center, front, rear`` of those it has; all by default. Each point costs
@@ -277,7 +278,8 @@ def nmv_gradient(
     >>> g.points, g.d_nmv.shape
     (('B1',), (1, 2))
     """
-    speed = kmh_to_ms(speed_kmh)
+    point = user_point(speed_kmh, track, weighting, "nmv_gradient")  # the one conversion
+    speed, spec, weighting = float(point.speeds[0]), point.spectrum, point.weighting
     k = positive("k", k, "N/m")
     c = positive("c", c, "N s/m")
     alpha_deg = in_range("alpha_deg", alpha_deg, 0.0, 90.0, "deg")
@@ -286,10 +288,8 @@ def nmv_gradient(
     wrt = tuple(wrt)
     for name in wrt:
         one_of("wrt", name, DAMPER_PARAMETERS + AFFINE_FIELDS)
-    one_of("weighting", weighting, WEIGHTINGS)
-    spec = as_spectrum(track)
     if not hasattr(spec, "shaping_matrices"):
-        raise ValueError(f"track={track!r} is not allowed: the gradient needs a spectrum "
+        raise ValueError(f"track={spec!r} is not allowed: the gradient needs a spectrum "
                          "with shaping_matrices(speed) (a stationary displacement)")
     veh = _vehicle(template, params, k, c, alpha_deg)
     m = veh.matrices

@@ -14,7 +14,6 @@ import numpy as np
 
 from .._deprecation import renamed_keywords
 from .._threads import one_blas_thread
-from .._units import speeds_ms
 from .._validation import one_of, positive_int
 from ..dampers import Maxwell
 from ..options import get_options
@@ -28,7 +27,8 @@ from .closed_form import (
     warn_accuracy,
 )
 from .kernel import delayed_variances, speed_parts, stack_modal
-from .model import ComfortModel, _wab_modal, as_spectrum
+from .model import ComfortModel, _wab_modal
+from .operating_point import OperatingPoint
 from .prepared import BATCH_INSTEAD, refuse_nonlinear
 from .template import as_layout, reduced_batch
 
@@ -81,7 +81,7 @@ def _one_line(exc: BaseException) -> str:
 
 @renamed_keywords(workers="jobs")
 @one_blas_thread  # many small matrices: BLAS threads would only contend
-def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
+def grid_variances(vehicle, speed_ms, k, c, alpha, *, track=None,
                    weightings=("en12299",), jobs=1) -> GridVariances:
     """Variances of many Maxwell damper configurations of one vehicle at many speeds.
 
@@ -104,14 +104,15 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
     vehicle : Vehicle, VehicleParameters, callable or None
         The base vehicle (None: the reference vehicle); its own damper is replaced by each
         configuration's Maxwell law. See :func:`as_layout`.
-    speed_ms : array_like (ns,)
-        Speeds, m/s, in (0, 600 km/h] (checked by the caller).
+    speed_ms : array_like (ns,) or OperatingPoint
+        Speeds, m/s, in (0, 600 km/h]; or an :class:`~ayd_ss.comfort.operating_point.
+        OperatingPoint` (its speeds and track; ``track`` is then not given).
     k, c : array_like (nv,)
         Maxwell stiffness (N/m) and damping (N s/m) of each configuration, > 0.
     alpha : array_like (nv,)
         Mounting angle of each configuration, **radians**, in ``[0, pi/2]``.
-    track : str, float or spectrum
-        As :func:`ayd_ss.nmv`.
+    track : str, float or spectrum, optional
+        As :func:`ayd_ss.nmv` (``"low"`` when None).
     weightings : sequence of str
         Names of :data:`ayd_ss.weighting.filters.WEIGHTINGS` (e.g. ``"en12299"`` for
         NMV_z, ``"sperling"`` for W_z: ``RIDE_INDICES[name].weighting``).
@@ -150,7 +151,15 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
     refuse_nonlinear(vehicle, "grid_variances", BATCH_INSTEAD)
     layout = as_layout(vehicle)
     t = reduced_batch(layout)
-    sp = speeds_ms(speed_ms, "speed_ms")  # the one speed check: (0, 600] km/h
+    if isinstance(speed_ms, OperatingPoint):
+        if track is not None:
+            raise ValueError(f"track={track!r} is not allowed with an OperatingPoint in "
+                             "grid_variances: expected the track of the point only")
+        point = speed_ms
+    else:  # the one conversion of the speeds (0, 600] km/h and the track
+        point = OperatingPoint.from_ms(speed_ms, "low" if track is None else track,
+                                       name="speed_ms")
+    sp, spec = point.speeds, point.spectrum
     arrays = [np.asarray(x, dtype=float) for x in (k, c, alpha)]
     for name, x in zip(("k", "c", "alpha"), arrays):
         if x.ndim != 1 or x.shape != arrays[0].shape:
@@ -162,7 +171,6 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
                          "sequence of weighting names, e.g. ('en12299',)")
     weightings = tuple(one_of("weightings", w, WEIGHTINGS) for w in weightings)
     jobs = positive_int("jobs", jobs)
-    spec = as_spectrum(track)
     nv, ns, npt, nwt = len(k), len(sp), len(t.points), len(weightings)
     weighted = np.full((nwt, nv, ns, npt), np.nan)
     unweighted = np.full((nv, ns, npt), np.nan)
@@ -194,8 +202,8 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track="low",
             try:
                 model_in = layout.model(Maxwell(float(k[i]), float(c[i])), float(alpha[i]))
                 for w, name in enumerate(weightings):
-                    vw, vu = ComfortModel(model_in, weighting=name).variances_batch(sp[idx],
-                                                                                     spec)
+                    vw, vu = ComfortModel(model_in, weighting=name).variances_at(
+                        OperatingPoint(sp[idx], spec, name))
                     weighted[w, i, idx] = vw
                     if w == 0:
                         unweighted[i, idx] = vu

@@ -25,18 +25,15 @@ import dataclasses
 import math
 import warnings
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import numpy as np
 
-from .._units import kmh_to_ms, speed_ms, speeds_ms
 from .._validation import (
     UnstableSystemError,
     one_of,
     positive,
 )
 from ..excitation.delays import PadeSettings
-from ..excitation.track import TrackSpectrum, track_spectrum
 from ..model.elements import VehicleDescription
 from ..model.vehicle import Vehicle
 from ..options import Policy, get_options
@@ -46,6 +43,9 @@ from .formulas import nmv_from_rms as nmv_from_rms
 from .methods import METHODS
 from .methods.frequency import temporal_psd
 from .methods.frequency import track_response as _track_response
+from .operating_point import OperatingPoint, given_point, user_point
+from .operating_point import _preset_spectrum as _preset_spectrum
+from .operating_point import as_spectrum as as_spectrum
 from .plant import REFERENCE_POINTS, Plant, PointMap, as_plant
 from .prepared import prepare, refuse_nonlinear, weighting_modal
 
@@ -57,11 +57,13 @@ __all__ = [
     "comfort_class",
     "nmv_from_rms",
     "as_spectrum",
+    "OperatingPoint",
     "PointComfort",
     "NMVResult",
     "ComfortModel",
     "nmv",
     "evaluate",
+    "evaluate_at",
 ]
 
 
@@ -261,23 +263,6 @@ def linearisation_lines(info: dict) -> list[str]:
     return lines
 
 
-@lru_cache(maxsize=8)
-def _preset_spectrum(name: str) -> TrackSpectrum:
-    return track_spectrum(name)
-
-
-def as_spectrum(track):
-    """A track spectrum from ``"low"``, ``"high"``, a coefficient ``A`` (rad m), a
-    :class:`TrackSpectrum`, or any object of the track protocol (``spatial_psd`` and
-    ``shaping_matrices`` or ``rate_shaping_matrices``; :mod:`ayd_ss.excitation.track`).
-    Named presets (immutable) are built once."""
-    if isinstance(track, str):
-        return _preset_spectrum(track)
-    if isinstance(track, TrackSpectrum) or not hasattr(track, "spatial_psd"):
-        return track_spectrum(track)
-    return track
-
-
 def _has_shaping(spectrum) -> bool:
     return hasattr(spectrum, "shaping_matrices") or hasattr(spectrum, "rate_shaping_matrices")
 
@@ -286,10 +271,6 @@ _spectrum = as_spectrum
 
 
 _wab_modal = weighting_modal  # the earlier private name, used across the package
-
-
-def _speeds(speeds_m_s) -> np.ndarray:
-    return speeds_ms(speeds_m_s, "speeds_m_s")  # the one check of speeds in m/s
 
 
 class ComfortModel:
@@ -386,11 +367,26 @@ class ComfortModel:
         """
         return _track_response(self.prepared, omega, taus)
 
+    def _point_ms(self, speeds_m_s, track, name: str) -> OperatingPoint:
+        """The operating point of speeds in m/s (the one conversion), or the given point
+        (its weighting must be the model's)."""
+        if isinstance(speeds_m_s, OperatingPoint):
+            return self._own(given_point(speeds_m_s, track, None, "ComfortModel"))
+        return OperatingPoint.from_ms(speeds_m_s, "low" if track is None else track,
+                                      self.weighting, name=name)
+
+    def _own(self, point: OperatingPoint) -> OperatingPoint:
+        if point.weighting != self.weighting:
+            raise ValueError(f"an OperatingPoint of weighting={point.weighting!r} is not "
+                             f"allowed with this model: expected weighting="
+                             f"{self.weighting!r} (the model's)")
+        return point
+
     def psd(
         self,
         f_hz: np.ndarray,
-        speed: float,
-        track="low",
+        speed: float | OperatingPoint,
+        track=None,
         *,
         weighted: bool = False,
     ) -> np.ndarray:
@@ -403,9 +399,11 @@ class ComfortModel:
         ----------
         f_hz : array_like
             Frequencies, Hz, >= 0.
-        speed : float
-            m/s.
-        track : str, float or spectrum
+        speed : float or OperatingPoint
+            m/s, in (0, 600 km/h]; or an :class:`OperatingPoint` of one speed (with its
+            track).
+        track : str, float or spectrum, optional
+            ``"low"`` when None.
         weighted : bool
             Apply the comfort weighting ``Wab``.
 
@@ -417,9 +415,18 @@ class ComfortModel:
         f = np.atleast_1d(np.asarray(f_hz, dtype=float))
         if not np.all(np.isfinite(f)) or np.any(f < 0):
             raise ValueError("f_hz is not allowed: expected finite frequencies >= 0 Hz")
-        speed = speed_ms(speed)
-        spec = as_spectrum(track)
-        omega = 2 * np.pi * f
+        point = self._point_ms(speed, track, "speed")
+        if len(point) != 1:
+            raise ValueError(f"speed={point!r} is not allowed: expected one speed")
+        return self.psd_at(f, point, weighted=weighted)
+
+    def psd_at(self, f_hz: np.ndarray, point: OperatingPoint, *,
+               weighted: bool = False) -> np.ndarray:
+        """:meth:`psd` at the one speed of ``point`` and frequencies ``f_hz`` (a 1-D
+        float array, Hz >= 0), both checked by the caller."""
+        speed = float(point.speeds[0])
+        spec = point.spectrum
+        omega = 2 * np.pi * f_hz
         H, Hw = self.track_response(omega, self.plant.delays(speed))
         with np.errstate(invalid="ignore", divide="ignore"):  # f = 0 of a rate spectrum
             G = 2.0 * temporal_psd(spec, omega, speed)[:, None] * np.abs(H) ** 2
@@ -429,16 +436,18 @@ class ComfortModel:
         return G
 
     def variances_batch(
-        self, speeds_m_s: np.ndarray, track="low", *, method: str = "exact",
+        self, speeds_m_s, track=None, *, method: str = "exact",
         pade: PadeSettings | None = None,
     ) -> tuple[np.ndarray, np.ndarray]:
         """Variances for many speeds at once (for ``"exact"``, the vectorised fast path).
 
         Parameters
         ----------
-        speeds_m_s : array_like
-            Speeds (m/s), each finite and in (0, 600 km/h].
-        track : str, float or spectrum
+        speeds_m_s : array_like or OperatingPoint
+            Speeds (m/s), each finite and in (0, 600 km/h]; or an :class:`OperatingPoint`
+            (with its track; its weighting must be the model's).
+        track : str, float or spectrum, optional
+            ``"low"`` when None.
         method : str
             A name of :data:`METHODS`.
         pade : PadeSettings, optional
@@ -457,19 +466,28 @@ class ComfortModel:
         >>> vw.shape, vu.shape
         ((3, 3), (3, 3))
         """
-        return self._run(_speeds(speeds_m_s), track, method, pade)
+        return self.variances_at(self._point_ms(speeds_m_s, track, "speeds_m_s"), method,
+                                 pade)
 
-    def _run(self, sp, track, method, pade):
-        """The registered method on checked speeds; refuses non-physical variances."""
+    def variances_at(self, point: OperatingPoint, method: str = "exact",
+                     pade: PadeSettings | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The registered method at a checked operating point (no speed or track checks);
+        refuses non-physical variances.
+
+        Returns
+        -------
+        (ndarray, ndarray)
+            Weighted and unweighted variances, each ``(len(point), npoints)``.
+        """
         entry = METHODS[one_of("method", method, METHODS)]
-        spectrum = as_spectrum(track)
         # a bare PSD (e.g. a table) has no shaping filter: only frequency integration applies
-        if method != "frequency" and not _has_shaping(spectrum):
+        if method != "frequency" and not _has_shaping(point.spectrum):
             raise ValueError(
-                f"track={track!r} is not allowed with method={method!r}: a spectrum without "
-                "shaping_matrices(speed) or rate_shaping_matrices(speed) (a PSD table) works "
-                "only with method='frequency'; fit it first (ayd_ss.fit_track_psd)")
-        vw, vu = entry.function(self.prepared, sp, spectrum, pade=pade)
+                f"track={point.spectrum!r} is not allowed with method={method!r}: a spectrum "
+                "without shaping_matrices(speed) or rate_shaping_matrices(speed) (a PSD "
+                "table) works only with method='frequency'; fit it first "
+                "(ayd_ss.fit_track_psd)")
+        vw, vu = entry.function(self.prepared, point, pade=pade)
         if not _physical(vw, vu):
             raise UnstableSystemError(
                 f"method {method!r} gave non-physical variances {vw.tolist()}, {vu.tolist()}")
@@ -477,8 +495,8 @@ class ComfortModel:
 
     def variances(
         self,
-        speed: float,
-        track="low",
+        speed: float | OperatingPoint,
+        track=None,
         *,
         method: str = "exact",
         pade: PadeSettings | None = None,
@@ -487,11 +505,13 @@ class ComfortModel:
 
         Parameters
         ----------
-        speed : float
-            m/s, in (0, 600 km/h].
-        track : str, float or spectrum
-            ``"low"``, ``"high"``, a value of ``A`` (rad m), a :class:`TrackSpectrum` or
-            any object of the track protocol.
+        speed : float or OperatingPoint
+            m/s, in (0, 600 km/h]; or an :class:`OperatingPoint` of one speed (with its
+            track; its weighting must be the model's).
+        track : str, float or spectrum, optional
+            ``"low"`` (when None), ``"high"``, a value of ``A`` (rad m), a
+            :class:`~ayd_ss.excitation.track.TrackSpectrum` or any object of the track
+            protocol.
         method : str
             A name of :data:`METHODS`: ``"exact"`` (default), ``"pade"``, ``"frequency"``.
         pade : PadeSettings, optional
@@ -503,23 +523,40 @@ class ComfortModel:
             Variances (m^2/s^4) of the weighted and unweighted accelerations, in the
             order of :attr:`point_names`.
         """
-        vw, vu = self._run(np.array([speed_ms(speed)]), track, method, pade)
+        point = self._point_ms(speed, track, "speed")
+        if len(point) != 1:
+            raise ValueError(f"speed={point!r} is not allowed: expected one speed "
+                             "(variances_batch takes many)")
+        vw, vu = self.variances_at(point, method, pade)
         return vw[0], vu[0]
 
     def nmv(
         self,
-        speed_kmh: float,
-        track="low",
+        speed_kmh: float | OperatingPoint,
+        track=None,
         *,
         method: str = "exact",
         pade: PadeSettings | None = None,
     ) -> NMVResult:
-        """NMV_z and RMS values at every output point at ``speed_kmh`` (km/h)."""
-        speed = kmh_to_ms(speed_kmh)
-        spec = as_spectrum(track)
-        vw, vu = self.variances(speed, spec, method=method, pade=pade)
-        return _result(self.plant.points, vw, vu, float(speed_kmh), spec, method,
-                       self.weighting)
+        """NMV_z and RMS values at every output point at ``speed_kmh`` (km/h).
+
+        ``speed_kmh`` may be an :class:`OperatingPoint` of one speed (with its track; its
+        weighting must be the model's); ``track`` is ``"low"`` when None.
+        """
+        if isinstance(speed_kmh, OperatingPoint):
+            point = self._own(given_point(speed_kmh, track, None, "ComfortModel.nmv"))
+        else:
+            point = OperatingPoint.from_kmh(speed_kmh, "low" if track is None else track,
+                                            self.weighting)
+        return self.result_at(point, method, pade)
+
+    def result_at(self, point: OperatingPoint, method: str = "exact",
+                  pade: PadeSettings | None = None) -> NMVResult:
+        """:meth:`nmv` at a checked operating point of one speed."""
+        if len(point) != 1:
+            raise ValueError(f"point={point!r} is not allowed: expected one speed")
+        vw, vu = self.variances_at(point, method, pade)
+        return _result(self.plant.points, vw[0], vu[0], point, method)
 
 
 def _physical(vw: np.ndarray, vu: np.ndarray) -> bool:
@@ -539,24 +576,24 @@ def __getattr__(name: str):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _result(names, vw, vu, speed_kmh, spec, method, weighting) -> NMVResult:
+def _result(names, vw, vu, point: OperatingPoint, method) -> NMVResult:
     rms = [math.sqrt(x) for x in vw.tolist()]  # correctly rounded, as np.sqrt
     rmsu = [math.sqrt(x) for x in vu.tolist()]
     pts = PointMap()
     for name, r, ru in zip(names, rms, rmsu):
         v = nmv_from_rms(r)
         pts[name] = PointComfort(r, ru, v, comfort_class(v))
-    A = getattr(spec, "A", None)
-    return NMVResult(pts, speed_kmh, None if A is None else float(A), method, weighting)
+    kmh = point.speed_kmh if point.speed_kmh is not None else float(point.speeds_kmh[0])
+    return NMVResult(pts, kmh, point.A, method, point.weighting)
 
 
 def evaluate(
     vehicle: Vehicle | VehicleDescription | Plant,
-    speed_kmh: float,
+    speed_kmh: float | OperatingPoint,
     *,
-    track="low",
+    track=None,
     method: str = "exact",
-    weighting: str = "en12299",
+    weighting: str | None = None,
     pade: PadeSettings | None = None,
 ) -> NMVResult:
     """NMV_z of a fully specified vehicle (any damper model, any wheelsets and points).
@@ -572,16 +609,17 @@ def evaluate(
     vehicle : Vehicle, VehicleDescription or Plant
         For example ``Vehicle(damper=Zener(...), alpha_deg=10)`` or
         ``Vehicle(damper=BlowOffDamper(k_s=1e7, c1=5e5, c2=5e4, v0=0.01))``.
-    speed_kmh : float
-        Running speed, km/h, in (0, 600].
-    track : str, float or spectrum
-        ``"low"`` (default), ``"high"``, a value of the ORE B176 coefficient ``A``, or any
-        object of the track protocol.
+    speed_kmh : float or OperatingPoint
+        Running speed, km/h, in (0, 600]; or an :class:`OperatingPoint` of one speed
+        (then its track and weighting are used, and neither is given here).
+    track : str, float or spectrum, optional
+        ``"low"`` (when None), ``"high"``, a value of the ORE B176 coefficient ``A``, or
+        any object of the track protocol.
     method : str
         A name of :data:`METHODS`; with nonlinear dampers only ``"exact"`` (the
         linearisation iterates on exact variances).
-    weighting : str
-        A name of :data:`ayd_ss.weighting.filters.WEIGHTINGS`.
+    weighting : str, optional
+        A name of :data:`ayd_ss.weighting.filters.WEIGHTINGS` (``"en12299"`` when None).
     pade : PadeSettings, optional
 
     Returns
@@ -614,6 +652,19 @@ def evaluate(
     >>> res.method, 5e4 < res.info["equivalent_linear"]["dampers"]["ayd_rear_outer"]["c_eq"] < 5e5
     ('equivalent-linear', True)
     """
+    return evaluate_at(vehicle, user_point(speed_kmh, track, weighting, "evaluate"),
+                       method=method, pade=pade)
+
+
+def evaluate_at(
+    vehicle: Vehicle | VehicleDescription | Plant,
+    point: OperatingPoint,
+    *,
+    method: str = "exact",
+    pade: PadeSettings | None = None,
+) -> NMVResult:
+    """:func:`evaluate` at a checked operating point of one speed (no input checks of the
+    point; the vehicle and method are checked as there)."""
     if not isinstance(vehicle, Plant):
         from . import equivalent_linear  # (it builds on this module)
 
@@ -625,22 +676,20 @@ def evaluate(
                     f"{what} is not allowed with a nonlinear damper ({label}): its Gaussian "
                     "equivalent linearisation iterates on exact variances; expected "
                     "method='exact'")
-            return equivalent_linear.equivalent_linear_nmv(vehicle, speed_kmh, track,
-                                                           weighting=weighting)
-    return ComfortModel(vehicle, weighting=weighting).nmv(speed_kmh, track, method=method,
-                                                          pade=pade)
+            return equivalent_linear.equivalent_linear_at(vehicle, point)
+    return ComfortModel(vehicle, weighting=point.weighting).result_at(point, method, pade)
 
 
 def nmv(
-    speed_kmh: float,
+    speed_kmh: float | OperatingPoint,
     *,
     k: float = 1e7,
     c: float = 5e5,
     alpha_deg: float = 10.0,
     anti_yaw: bool = True,
-    track="low",
+    track=None,
     method: str = "exact",
-    weighting: str = "en12299",
+    weighting: str | None = None,
     pade: PadeSettings | None = None,
 ) -> NMVResult:
     """Comfort index NMV_z of the paper's vehicle with Maxwell anti-yaw dampers.
@@ -651,20 +700,21 @@ def nmv(
 
     Parameters
     ----------
-    speed_kmh : float
-        Running speed, km/h, in (0, 600].
+    speed_kmh : float or OperatingPoint
+        Running speed, km/h, in (0, 600]; or an :class:`OperatingPoint` of one speed
+        (then its track and weighting are used, and neither is given here).
     k, c : float
         Anti-yaw damper stiffness (N/m) and damping (N s/m).
     alpha_deg : float
         Mounting angle, degrees in ``[0, 90]``.
     anti_yaw : bool
         ``False``: the vehicle without anti-yaw dampers.
-    track : str, float or spectrum
-        ``"low"`` (A = 1.080e-6 rad m, default), ``"high"`` (4.032e-7) or any ``A``.
+    track : str, float or spectrum, optional
+        ``"low"`` (A = 1.080e-6 rad m, when None), ``"high"`` (4.032e-7) or any ``A``.
     method : str
         A name of :data:`METHODS` (see the module docstring).
-    weighting : str
-        A name of :data:`ayd_ss.weighting.filters.WEIGHTINGS`.
+    weighting : str, optional
+        A name of :data:`ayd_ss.weighting.filters.WEIGHTINGS` (``"en12299"`` when None).
     pade : PadeSettings, optional
 
     Returns
@@ -682,5 +732,6 @@ def nmv(
     >>> res.rms["center"] == res.rms["C"]
     True
     """
+    point = user_point(speed_kmh, track, weighting, "nmv")
     veh = Vehicle.from_paper(k, c, alpha_deg, anti_yaw=anti_yaw)
-    return evaluate(veh, speed_kmh, track=track, method=method, weighting=weighting, pade=pade)
+    return evaluate_at(veh, point, method=method, pade=pade)

@@ -36,7 +36,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._units import speed_ms
 from .._validation import UnstableSystemError, check_stable, one_of, positive
+from ..comfort.operating_point import OperatingPoint
 from ..comfort.plant import REFERENCE_POINTS, Plant, PointMap
 from ..excitation.delays import PadeSettings
 from ..excitation.track import TrackSpectrum
@@ -45,7 +47,7 @@ from .model import POINTS, LateralVehicle
 from .parameters import LateralParameters
 
 __all__ = ["LATERAL_TRACK_QUALITY", "lateral_spectrum", "lateral_plant", "lateral_variances",
-           "LateralComfort", "lateral_comfort", "Z95"]
+           "lateral_variances_at", "LateralComfort", "lateral_comfort", "Z95"]
 
 LATERAL_TRACK_QUALITY = {"low": 6.125e-7, "high": 2.119e-7}
 """ORE B176 alignment coefficients ``A_a`` (rad m) by track quality."""
@@ -112,7 +114,7 @@ def lateral_variances(vehicle: LateralVehicle, speed: float,
     ----------
     vehicle : LateralVehicle
     speed : float
-        m/s, > 0.
+        m/s, in (0, 600 km/h].
     track : str, float or TrackSpectrum
         Alignment spectrum (:func:`lateral_spectrum`).
     method : {"exact", "pade", "frequency"}
@@ -130,17 +132,25 @@ def lateral_variances(vehicle: LateralVehicle, speed: float,
     UnstableSystemError
         Above the critical speed (the variance is infinite).
     """
+    # the one conversion: the speed by the check of the public edge, the alignment spectrum
+    point = OperatingPoint(np.array([speed_ms(speed, "speed")]), lateral_spectrum(track), "wd")
+    return lateral_variances_at(vehicle, point, method=method, pade=pade)
+
+
+def lateral_variances_at(vehicle: LateralVehicle, point: OperatingPoint, *,
+                         method: str = "exact", pade: PadeSettings | None = None) -> PointMap:
+    """:func:`lateral_variances` at a checked operating point of one speed (m/s) and
+    alignment spectrum (its weighting is ``Wd``)."""
     from ..comfort.methods import METHODS
     from ..comfort.prepared import prepare
     from ..options import get_options
 
-    speed = positive("speed", speed, "m/s")
     method = one_of("method", method, METHODS)
-    spec = lateral_spectrum(track)
+    speed = float(point.speeds[0])
     plant = lateral_plant(vehicle, speed)
     check_stable(plant.A, f"the lateral model at {speed * 3.6:g} km/h")
     prepared = prepare(plant, ("wd", wd_matrices()), get_options())
-    vw, vu = METHODS[method].function(prepared, np.array([speed]), spec, pade=pade)
+    vw, vu = METHODS[method].function(prepared, point, pade=pade)
     if not np.all(np.isfinite(vw) & (vw > 0) & np.isfinite(vu) & (vu > 0)):
         raise UnstableSystemError(f"method {method!r} gave non-physical lateral variances "
                                   f"{vw.tolist()}, {vu.tolist()} at {speed * 3.6:g} km/h")
@@ -190,7 +200,7 @@ def lateral_comfort(
     Parameters
     ----------
     speed_kmh : float
-        Running speed, km/h; must be below the critical speed.
+        Running speed, km/h, in (0, 600]; must be below the critical speed.
     k, c, alpha_deg, anti_yaw
         Maxwell anti-yaw dampers (as in :func:`ayd_ss.nmv`).
     point : {"C", "B1", "B2"}
@@ -214,15 +224,17 @@ def lateral_comfort(
     >>> r.nmv > r.nmv_z > 0 and r.a_yw > 0
     True
     """
-    from ..comfort.model import nmv
+    from ..comfort.model import evaluate_at
+    from ..model.vehicle import Vehicle
 
     point = one_of("point", REFERENCE_POINTS.get(point, point) if isinstance(point, str)
                    else point, POINTS)
-    v = positive("speed_kmh", speed_kmh, "km/h") / 3.6
+    # the one conversion of the speed; the lateral point shares its checked speeds
+    vertical = OperatingPoint.from_kmh(speed_kmh, vertical_track)
+    lateral = OperatingPoint(vertical.speeds, lateral_spectrum(track), "wd")
     veh = LateralVehicle.from_paper(k, c, alpha_deg, anti_yaw=anti_yaw, params=params)
-    vw, vu = lateral_variances(veh, v, track, method=method)[point]
-    res = nmv(speed_kmh, k=k, c=c, alpha_deg=alpha_deg, anti_yaw=anti_yaw,
-              track=vertical_track)
+    vw, vu = lateral_variances_at(veh, lateral, method=method)[point]
+    res = evaluate_at(Vehicle.from_paper(k, c, alpha_deg, anti_yaw=anti_yaw), vertical)
     azw = float(res.rms[point])
     ayw = math.sqrt(vw)
     return LateralComfort(point, float(speed_kmh), ayw, math.sqrt(vu), azw, 6 * Z95 * ayw,

@@ -22,7 +22,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._threads import one_blas_thread
-from .._units import kmh_to_ms
 from .._validation import in_range, one_of, positive
 from ..lateral.model import LateralVehicle
 from ..lateral.parameters import LateralParameters
@@ -98,14 +97,16 @@ def design_map(
 
     import xarray as xr
 
-    from ..comfort.model import evaluate
+    from ..comfort.model import evaluate_at
+    from ..comfort.operating_point import OperatingPoint
     from ..dampers import Maxwell
     from ..model.vehicle import Vehicle
 
     k_arr = _grid("k_values", k_values, np.logspace(6, 8, 9))
     c_arr = _grid("c_values", c_values, np.logspace(5, math.log10(5e6), 9))
     alpha_deg = in_range("alpha_deg", alpha_deg, 0.0, 90.0, "deg")
-    kmh_to_ms(speed_kmh, "speed_kmh")  # the one speed check: (0, 600] km/h
+    # the one conversion of the speed ((0, 600] km/h) and track for every grid point
+    at = OperatingPoint.from_kmh(speed_kmh, track)
     speed_kmh = float(speed_kmh)
     if vehicle is None:
         vehicle = Vehicle()
@@ -118,7 +119,7 @@ def design_map(
 
     def nmv_z(damper) -> float:  # the vehicle with this anti-yaw damper (None: none)
         veh = dataclasses.replace(vehicle, damper=damper, alpha_deg=alpha_deg)
-        return float(evaluate(veh, speed_kmh, track=track)[point].nmv)
+        return float(evaluate_at(veh, at)[point].nmv)
 
     p = params or LateralParameters()
     vc = np.full((k_arr.size, c_arr.size), np.inf)

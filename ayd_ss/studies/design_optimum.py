@@ -25,7 +25,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._units import speeds_kmh_to_ms
 from .._validation import ConvergenceError, one_of
 from ..comfort.gradients import (
     AFFINE_FIELDS,
@@ -34,6 +33,7 @@ from ..comfort.gradients import (
     point_rows,
     template_vehicle,
 )
+from ..comfort.operating_point import OperatingPoint
 from ..model.parameters import VehicleParameters
 from ..model.vehicle import Vehicle
 
@@ -179,8 +179,11 @@ def optimal_design(
     params = template.params
     names = [p.name for p in template.description.points]
     point = names[point_rows(names, (point,), "point")[0]]  # the canonical name
-    speeds_kmh_to_ms(speeds_kmh, "speeds_kmh")  # the one speed check: (0, 600] km/h
+    # the one conversion of the speeds ((0, 600] km/h), track and weighting
+    op = OperatingPoint.from_kmh(np.atleast_1d(speeds_kmh) if np.ndim(speeds_kmh) == 0
+                                 else speeds_kmh, track, weighting, name="speeds_kmh")
     sp = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
+    at_speed = [op[i:i + 1] for i in range(len(op))]
     if weights is None:
         w = np.full(sp.size, 1.0 / sp.size)
     else:
@@ -220,10 +223,9 @@ def optimal_design(
             veh = Vehicle(params.with_(**{f: th[f] for f in AFFINE_FIELDS if f in vary}),
                           None, carbody=template.carbody, points=template.points)
         f, g, per = 0.0, np.zeros(len(vary)), []
-        for v, wi in zip(sp, w):
-            gr = nmv_gradient(float(v), k=th["k"], c=th["c"], alpha_deg=th["alpha_deg"],
-                              wrt=vary, vehicle=veh, track=track, weighting=weighting,
-                              points=(point,))
+        for pt, wi in zip(at_speed, w):
+            gr = nmv_gradient(pt, k=th["k"], c=th["c"], alpha_deg=th["alpha_deg"],
+                              wrt=vary, vehicle=veh, points=(point,))
             per.append(gr.nmv[0])
             f += wi * gr.nmv[0]
             g += wi * gr.d_nmv[0]

@@ -2,11 +2,13 @@
 
 Every method has the same signature::
 
-    function(prepared: PreparedPlant, speeds: ndarray, spectrum, *, pade=None)
-        -> (weighted, unweighted)   # each (len(speeds), npoints), m^2/s^4
+    function(prepared: PreparedPlant, point: OperatingPoint, *, pade=None)
+        -> (weighted, unweighted)   # each (len(point.speeds), npoints), m^2/s^4
 
-``speeds`` in m/s (already checked), ``spectrum`` any object of the track protocol
-(:class:`ayd_ss.excitation.track.TrackSpectrumProtocol`). The CLI's ``--method`` choices,
+``point`` is the checked :class:`~ayd_ss.comfort.operating_point.OperatingPoint`:
+``point.speeds`` in m/s, ``point.spectrum`` any object of the track protocol
+(:class:`ayd_ss.excitation.track.TrackSpectrumProtocol`); the methods check neither. The
+weighting is the prepared plant's. The CLI's ``--method`` choices,
 :meth:`ayd_ss.ComfortModel.variances`, :func:`ayd_ss.optimal_damping` and the sweeps read
 this table; a new method is a new module and one line here.
 
@@ -38,8 +40,9 @@ class Method:
     description : str
         One line, shown by ``ayd-ss nmv --help``.
     function : callable
-        ``function(prepared, speeds, spectrum, *, pade=None) -> (weighted, unweighted)``
-        with a :class:`~ayd_ss.comfort.prepared.PreparedPlant`.
+        ``function(prepared, point, *, pade=None) -> (weighted, unweighted)`` with a
+        :class:`~ayd_ss.comfort.prepared.PreparedPlant` and a checked
+        :class:`~ayd_ss.comfort.operating_point.OperatingPoint`.
     """
 
     name: str

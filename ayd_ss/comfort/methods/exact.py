@@ -33,6 +33,7 @@ from ..kernel import SpeedParts, delayed_variances, plant_modal, speed_parts, we
 from ..robust import WeightedChain
 
 if TYPE_CHECKING:  # pragma: no cover
+    from ..operating_point import OperatingPoint
     from ..prepared import PreparedPlant
 
 SPEED_PARTS_BYTES = 64 * 2 ** 20
@@ -195,15 +196,15 @@ def gramian_variances(prepared: PreparedPlant, speed: float, spectrum, taus, *,
             np.array([ch.unweighted(p) for p in points]))
 
 
-def exact_variances(prepared: PreparedPlant, speeds: np.ndarray, spectrum, *, pade=None):
+def exact_variances(prepared: PreparedPlant, point: OperatingPoint, *, pade=None):
     """Exact-delay variances for a batch of speeds (the registered ``"exact"`` method).
 
     Parameters
     ----------
     prepared : PreparedPlant
-    speeds : ndarray (b,)
-        m/s, checked by the caller.
-    spectrum : track spectrum (see :mod:`ayd_ss.excitation.track`)
+    point : OperatingPoint
+        ``point.speeds`` (b,) in m/s and ``point.spectrum`` (see
+        :mod:`ayd_ss.excitation.track`), checked by the caller.
     pade : ignored
 
     Returns
@@ -213,7 +214,7 @@ def exact_variances(prepared: PreparedPlant, speeds: np.ndarray, spectrum, *, pa
         (:meth:`ComfortModel.variances_batch`) refuses non-physical values.
     """
     plant = prepared.plant
-    sp = speeds
+    sp, spectrum = point.speeds, point.spectrum
     npt = plant.Ca.shape[0]
     if prepared.closed_form and _cf.closed_form_applies(spectrum):
         g, a1, a2 = _coefficients(spectrum, sp)

@@ -18,6 +18,7 @@ import numpy as np
 from ..._validation import ConvergenceError
 
 if TYPE_CHECKING:  # pragma: no cover
+    from ..operating_point import OperatingPoint
     from ..prepared import PreparedPlant
 
 __all__ = ["track_response", "integrate_variances", "frequency_variances",
@@ -222,8 +223,10 @@ def _split(edges: np.ndarray, n: int) -> np.ndarray:
     return np.concatenate([inner.ravel(), edges[-1:]])
 
 
-def frequency_method(prepared: PreparedPlant, speeds: np.ndarray, spectrum, *, pade=None):
-    """The registered ``"frequency"`` method: :func:`frequency_variances` per speed."""
-    out = [frequency_variances(prepared, float(v), spectrum, prepared.plant.delays(float(v)))
-           for v in speeds]
+def frequency_method(prepared: PreparedPlant, point: OperatingPoint, *, pade=None):
+    """The registered ``"frequency"`` method: :func:`frequency_variances` per speed of
+    ``point``."""
+    spectrum = point.spectrum
+    out = [frequency_variances(prepared, v, spectrum, prepared.plant.delays(v))
+           for v in point.speeds.tolist()]
     return np.array([o[0] for o in out]), np.array([o[1] for o in out])

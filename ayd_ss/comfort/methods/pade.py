@@ -15,6 +15,7 @@ from ...excitation.delays import PadeSettings
 from ..h2 import lyapunov_variance
 
 if TYPE_CHECKING:  # pragma: no cover
+    from ..operating_point import OperatingPoint
     from ..prepared import PreparedPlant
 
 __all__ = ["pade_variances", "pade_method", "DESCRIPTION"]
@@ -33,8 +34,9 @@ def pade_variances(prepared: PreparedPlant, speed: float, spectrum,
     return var[:npt], var[npt:2 * npt]
 
 
-def pade_method(prepared: PreparedPlant, speeds: np.ndarray, spectrum, *,
+def pade_method(prepared: PreparedPlant, point: OperatingPoint, *,
                 pade: PadeSettings | None = None):
-    """The registered ``"pade"`` method: :func:`pade_variances` per speed."""
-    out = [pade_variances(prepared, float(v), spectrum, pade) for v in speeds]
+    """The registered ``"pade"`` method: :func:`pade_variances` per speed of ``point``."""
+    spectrum = point.spectrum
+    out = [pade_variances(prepared, v, spectrum, pade) for v in point.speeds.tolist()]
     return np.array([o[0] for o in out]), np.array([o[1] for o in out])

@@ -17,9 +17,9 @@ from typing import Any
 
 import numpy as np
 
-from ..._units import speeds_kmh_to_ms
 from ..._validation import one_of, positive_int
 from ..._version import __version__
+from ...comfort.operating_point import OperatingPoint
 from ...model.parameters import VehicleParameters
 from ...model.vehicle import Vehicle
 from .._workers import as_executor
@@ -369,13 +369,14 @@ def run_sweep(spec: SweepSpec, execution: Execution | None = None):
     how = execution if execution is not None else Execution()
     if not isinstance(how, Execution):
         raise ValueError(f"execution={how!r} is not allowed: expected an Execution")
-    speeds_kmh_to_ms(spec.speed_kmh, "speed_kmh")  # the one speed check: (0, 600] km/h
+    tracks, track_dim = _as_tracks(spec.track)
+    weighting = one_of("weighting", spec.weighting, _weightings())
+    # the one conversion of the speeds ((0, 600] km/h, to m/s): the tasks take them in SI
+    point = OperatingPoint.from_kmh(spec.speed_kmh, tracks[0], weighting, name="speed_kmh")
     speeds = _grid("speed_kmh", spec.speed_kmh, lambda n, v: float(v))
     plan = _plan(spec.k, spec.c, spec.alpha_deg, spec.damper, spec.damper_params,
                  spec.anti_yaw)
-    tracks, track_dim = _as_tracks(spec.track)
     method = one_of("method", spec.method, _methods())
-    weighting = one_of("weighting", spec.weighting, _weightings())
     index = _index_tuple(spec.index)
     fgrid = None
     if spec.psd_f_hz is not None:
@@ -416,7 +417,8 @@ def run_sweep(spec: SweepSpec, execution: Execution | None = None):
 
     job = _Job(base, tuple(p[0] for p in points), tuple(map(float, speeds)), tuple(tracks),
                method, weighting, bool(spec.nmv), fgrid, bool(spec.psd_weighted),
-               bool(spec.modal), index, modes, batched, elements)
+               bool(spec.modal), index, modes, batched, elements,
+               tuple(point.speeds.tolist()))
     hash_src = json.dumps([SWEEP_FORMAT, __version__, _vehicle_key(base), points,
                            repr(dataclasses.replace(job, vehicle=None)), plan.key,
                            [(d, list(map(str, v))) for d, v in plan.vdims], track_dim],

@@ -6,15 +6,15 @@ from __future__ import annotations
 import concurrent.futures as cf
 import os
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from ..._threads import single_threaded_blas
-from ..._units import kmh_to_ms
 from ..._version import __version__
 from ...comfort.model import ComfortModel
+from ...comfort.operating_point import OperatingPoint
 from ...dampers import Maxwell, is_nonlinear
 from ...excitation.track import TrackSpectrum
 from ...io.sweep_store import encode_text
@@ -43,6 +43,9 @@ class _Job:
     # the elements whose nonlinear laws are linearised (the ``damper_element`` dim; empty
     # when no damper of the grid is nonlinear or no comfort result is asked)
     elements: tuple[str, ...] = ()
+    # the speeds in m/s, checked once by the sweep (``speeds_kmh`` converted); left out of
+    # the repr, which keys the checkpoints, since ``speeds_kmh`` already says them
+    speeds_ms: tuple[float, ...] = field(default=(), repr=False)
 
     @property
     def weightings(self) -> tuple[str, ...]:
@@ -74,7 +77,7 @@ def _vehicle_result(job: _Job, damper, alpha_deg: float, s0: int, s1: int,
         "modal_status": np.array("ok", dtype=object),
         **_linearisation_arrays(job, (nt, ns)),
     }
-    speeds = np.array([kmh_to_ms(v) for v in job.speeds_kmh[s0:s1]])
+    speeds = np.array(job.speeds_ms[s0:s1])
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
@@ -113,12 +116,13 @@ def _vehicle_result(job: _Job, damper, alpha_deg: float, s0: int, s1: int,
                 for iw, w in enumerate(job.weightings):
                     _variances(models[w], job, spec, speeds, res, it, iw)
             model = models.get(job.weighting)
-            for js, v in enumerate(speeds):
+            for js in range(len(speeds)):
                 if not nf or not str(res["status"][it, js]).startswith("ok"):
                     continue
                 try:
-                    G = model.psd(np.asarray(job.psd_f_hz), float(v), spec,
-                                  weighted=job.psd_weighted)
+                    G = model.psd_at(np.asarray(job.psd_f_hz, dtype=float),
+                                     OperatingPoint(speeds[js:js + 1], spec, job.weighting),
+                                     weighted=job.psd_weighted)
                     if not np.all(np.isfinite(G)):
                         raise ValueError("the PSD is not finite")
                     res["psd"][it, js] = G
@@ -149,24 +153,27 @@ def _linearised(job: _Job, veh: Vehicle, s0: int, s1: int, res) -> None:
     the fixed point, the other weightings' (the ride indices) those of the linearised
     vehicle (the route of :func:`ayd_ss.ride_index`), and the PSDs too. A point whose
     estimated error exceeds the warning threshold gets the warning in its status."""
-    from ...comfort.equivalent_linear import accuracy_warning, linearise
+    from ...comfort.equivalent_linear import accuracy_warning, linearise_at
 
     nf = len(job.psd_f_hz or ())
     for it, spec in enumerate(job.tracks):
         for js, v_kmh in enumerate(job.speeds_kmh[s0:s1]):
+            point = OperatingPoint(np.array(job.speeds_ms[s0 + js:s0 + js + 1]), spec,
+                                   job.weighting, v_kmh)
             try:
-                lin = linearise(veh, v_kmh, spec, weighting=job.weighting)
+                lin = linearise_at(veh, point)
                 vw, vu = lin.variances
                 vws = [vw if w == job.weighting else ComfortModel(
-                       lin.description, weighting=w).variances(kmh_to_ms(v_kmh), spec)[0]
+                       lin.description, weighting=w).variances_at(
+                           point.with_weighting(w))[0][0]
                        for w in (job.weightings if job.nmv else ())]
                 if not all(_valid(x) for x in vws) or (job.nmv and not _valid(vu)):
                     raise ValueError(f"non-physical variances {vws}, {vu}")
                 G = None
                 if nf:
                     model = ComfortModel(lin.description, weighting=job.weighting)
-                    G = model.psd(np.asarray(job.psd_f_hz), kmh_to_ms(v_kmh), spec,
-                                  weighted=job.psd_weighted)
+                    G = model.psd_at(np.asarray(job.psd_f_hz, dtype=float), point,
+                                     weighted=job.psd_weighted)
                     if not np.all(np.isfinite(G)):
                         raise ValueError("the PSD is not finite")
             except Exception as exc:  # a failed point is a result (NaN), not a crash
@@ -197,18 +204,21 @@ def _note_warnings(res, caught):
 
 
 def _variances(model, job: _Job, spec, speeds, res, it, iw=0) -> None:
-    """Variances of weighting ``iw`` (the unweighted ones are the same for every weighting)."""
+    """Variances of weighting ``iw`` (the unweighted ones are the same for every weighting)
+    at the task's checked speeds (m/s)."""
+    point = OperatingPoint(speeds, spec, model.weighting)
     if job.method == "exact":
         try:
-            vw, vu = model.variances_batch(speeds, spec)
+            vw, vu = model.variances_at(point)
             if _valid(vw) and _valid(vu):
                 res["vw"][iw, it], res["vu"][it] = vw, vu
                 return
         except Exception:  # locate the failing speeds one by one below
             pass
-    for js, v in enumerate(speeds):
+    for js in range(len(speeds)):
         try:
-            vw, vu = model.variances(float(v), spec, method=job.method)
+            vw, vu = model.variances_at(point[js:js + 1], job.method)
+            vw, vu = vw[0], vu[0]
             if not (_valid(vw) and _valid(vu)):
                 raise ValueError(f"non-physical variances {vw}, {vu}")
             res["vw"][iw, it, js], res["vu"][it, js] = vw, vu
@@ -303,7 +313,7 @@ def _grid_variances(job: _Job, configs, s0: int, s1: int):
     vw = np.full((nv, len(job.weightings), nt, ns, npt), np.nan)
     vu = np.full((nv, nt, ns, npt), np.nan)
     redo = np.zeros(nv, bool)
-    speeds = np.array([kmh_to_ms(v) for v in job.speeds_kmh[s0:s1]])
+    speeds = np.array(job.speeds_ms[s0:s1])
     k = np.array([float(d.k) for d, _ in configs])
     c = np.array([float(d.c) for d, _ in configs])
     alpha = np.radians([float(a) for _, a in configs])
@@ -311,7 +321,7 @@ def _grid_variances(job: _Job, configs, s0: int, s1: int):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             try:
-                g = grid_variances(job.vehicle, speeds, k, c, alpha, track=spec,
+                g = grid_variances(job.vehicle, OperatingPoint(speeds, spec), k, c, alpha,
                                    weightings=job.weightings)
             except Exception:  # the per-vehicle path says what is wrong, vehicle by vehicle
                 redo[:] = True
