@@ -106,6 +106,7 @@ from .comfort.model import (
     nmv as nmv,
     nmv_from_rms as nmv_from_rms,
 )
+from .comfort.operating_point import OperatingPoint as OperatingPoint
 from .comfort.plant import Plant as Plant
 from .comfort.psd import acceleration_psd as acceleration_psd
 from .comfort.simulate import (
@@ -218,6 +219,7 @@ __all__ = [
     "wa", "wb", "wab", "weighting_response", "ComfortScale", "SperlingScale",
     # comfort: of a vehicle model
     "nmv", "evaluate", "ride_index", "nmv_many", "nmv_gradient", "ComfortModel", "Plant",
+    "OperatingPoint",
     "METHODS", "RIDE_INDICES", "NMVResult", "PointComfort", "IndexResult", "BatchResult",
     "Gradient", "comfort_class", "nmv_from_rms", "kmh_to_ms", "comfort_chain",
     "track_transfer", "acceleration_psd", "plot_weightings", "clear_caches",

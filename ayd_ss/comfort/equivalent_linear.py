@@ -459,5 +459,5 @@ def equivalent_linear_at(
         info["warning"] = msg
         if warn:
             warnings.warn(msg, EquivalentLinearWarning, stacklevel=stacklevel)
-    kmh = point.speed_kmh if point.speed_kmh is not None else float(point.speeds_kmh[0])
-    return NMVResult(pts, kmh, point.A, "equivalent-linear", point.weighting, info)
+    return NMVResult(pts, float(point.speeds_kmh[0]), point.A, "equivalent-linear",
+                     point.weighting, info)

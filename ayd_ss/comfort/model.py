@@ -267,9 +267,6 @@ def _has_shaping(spectrum) -> bool:
     return hasattr(spectrum, "shaping_matrices") or hasattr(spectrum, "rate_shaping_matrices")
 
 
-_spectrum = as_spectrum
-
-
 _wab_modal = weighting_modal  # the earlier private name, used across the package
 
 
@@ -367,29 +364,22 @@ class ComfortModel:
         """
         return _track_response(self.prepared, omega, taus)
 
-    def _point_ms(self, speeds_m_s, track, name: str) -> OperatingPoint:
-        """The operating point of speeds in m/s (the one conversion), or the given point
-        (its weighting must be the model's)."""
-        if isinstance(speeds_m_s, OperatingPoint):
-            return self._own(given_point(speeds_m_s, track, None, "ComfortModel"))
-        return OperatingPoint.from_ms(speeds_m_s, "low" if track is None else track,
-                                      self.weighting, name=name)
-
-    def _own(self, point: OperatingPoint) -> OperatingPoint:
-        if point.weighting != self.weighting:
-            raise ValueError(f"an OperatingPoint of weighting={point.weighting!r} is not "
-                             f"allowed with this model: expected weighting="
-                             f"{self.weighting!r} (the model's)")
+    def _point(self, speed, track, name: str, *, kmh: bool = False, one: bool = True):
+        """The one conversion of a method's speed (km/h or m/s; one or a sequence) and
+        track, or the :class:`OperatingPoint` given instead (of the model's weighting)."""
+        if not isinstance(speed, OperatingPoint):
+            convert = OperatingPoint.from_kmh if kmh else OperatingPoint.from_ms
+            return convert(speed, "low" if track is None else track, self.weighting,
+                           name=name, one=one)
+        point = given_point(speed, track, None, "ComfortModel")
+        if point.weighting != self.weighting or (one and len(point) != 1):
+            raise ValueError(f"{name}={point!r} is not allowed: expected an OperatingPoint "
+                             f"of weighting {self.weighting!r} (the model's)"
+                             + (" and one speed" if one else ""))
         return point
 
-    def psd(
-        self,
-        f_hz: np.ndarray,
-        speed: float | OperatingPoint,
-        track=None,
-        *,
-        weighted: bool = False,
-    ) -> np.ndarray:
+    def psd(self, f_hz: np.ndarray, speed: float | OperatingPoint, track=None, *,
+            weighted: bool = False) -> np.ndarray:
         """One-sided PSD of the carbody vertical acceleration, (m/s^2)^2/Hz.
 
         ``G_a(f) = 2 G(2 pi f) |H(j 2 pi f)|^2`` so that ``int_0^inf G_a(f) df`` is the
@@ -400,8 +390,7 @@ class ComfortModel:
         f_hz : array_like
             Frequencies, Hz, >= 0.
         speed : float or OperatingPoint
-            m/s, in (0, 600 km/h]; or an :class:`OperatingPoint` of one speed (with its
-            track).
+            m/s, in (0, 600 km/h]; or an :class:`OperatingPoint` of one speed (its track).
         track : str, float or spectrum, optional
             ``"low"`` when None.
         weighted : bool
@@ -415,10 +404,7 @@ class ComfortModel:
         f = np.atleast_1d(np.asarray(f_hz, dtype=float))
         if not np.all(np.isfinite(f)) or np.any(f < 0):
             raise ValueError("f_hz is not allowed: expected finite frequencies >= 0 Hz")
-        point = self._point_ms(speed, track, "speed")
-        if len(point) != 1:
-            raise ValueError(f"speed={point!r} is not allowed: expected one speed")
-        return self.psd_at(f, point, weighted=weighted)
+        return self.psd_at(f, self._point(speed, track, "speed"), weighted=weighted)
 
     def psd_at(self, f_hz: np.ndarray, point: OperatingPoint, *,
                weighted: bool = False) -> np.ndarray:
@@ -466,8 +452,8 @@ class ComfortModel:
         >>> vw.shape, vu.shape
         ((3, 3), (3, 3))
         """
-        return self.variances_at(self._point_ms(speeds_m_s, track, "speeds_m_s"), method,
-                                 pade)
+        return self.variances_at(self._point(speeds_m_s, track, "speeds_m_s", one=False),
+                                 method, pade)
 
     def variances_at(self, point: OperatingPoint, method: str = "exact",
                      pade: PadeSettings | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -493,25 +479,18 @@ class ComfortModel:
                 f"method {method!r} gave non-physical variances {vw.tolist()}, {vu.tolist()}")
         return vw, vu
 
-    def variances(
-        self,
-        speed: float | OperatingPoint,
-        track=None,
-        *,
-        method: str = "exact",
-        pade: PadeSettings | None = None,
-    ) -> tuple[np.ndarray, np.ndarray]:
+    def variances(self, speed: float | OperatingPoint, track=None, *, method: str = "exact",
+                  pade: PadeSettings | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Weighted and unweighted acceleration variances at the output points.
 
         Parameters
         ----------
         speed : float or OperatingPoint
-            m/s, in (0, 600 km/h]; or an :class:`OperatingPoint` of one speed (with its
-            track; its weighting must be the model's).
+            m/s, in (0, 600 km/h]; or an :class:`OperatingPoint` of one speed (its track,
+            the model's weighting).
         track : str, float or spectrum, optional
-            ``"low"`` (when None), ``"high"``, a value of ``A`` (rad m), a
-            :class:`~ayd_ss.excitation.track.TrackSpectrum` or any object of the track
-            protocol.
+            ``"low"`` (when None), ``"high"``, a value of ``A`` (rad m) or any spectrum
+            (:func:`as_spectrum`).
         method : str
             A name of :data:`METHODS`: ``"exact"`` (default), ``"pade"``, ``"frequency"``.
         pade : PadeSettings, optional
@@ -523,38 +502,22 @@ class ComfortModel:
             Variances (m^2/s^4) of the weighted and unweighted accelerations, in the
             order of :attr:`point_names`.
         """
-        point = self._point_ms(speed, track, "speed")
-        if len(point) != 1:
-            raise ValueError(f"speed={point!r} is not allowed: expected one speed "
-                             "(variances_batch takes many)")
-        vw, vu = self.variances_at(point, method, pade)
+        vw, vu = self.variances_at(self._point(speed, track, "speed"), method, pade)
         return vw[0], vu[0]
 
-    def nmv(
-        self,
-        speed_kmh: float | OperatingPoint,
-        track=None,
-        *,
-        method: str = "exact",
-        pade: PadeSettings | None = None,
-    ) -> NMVResult:
+    def nmv(self, speed_kmh: float | OperatingPoint, track=None, *, method: str = "exact",
+            pade: PadeSettings | None = None) -> NMVResult:
         """NMV_z and RMS values at every output point at ``speed_kmh`` (km/h).
 
         ``speed_kmh`` may be an :class:`OperatingPoint` of one speed (with its track; its
         weighting must be the model's); ``track`` is ``"low"`` when None.
         """
-        if isinstance(speed_kmh, OperatingPoint):
-            point = self._own(given_point(speed_kmh, track, None, "ComfortModel.nmv"))
-        else:
-            point = OperatingPoint.from_kmh(speed_kmh, "low" if track is None else track,
-                                            self.weighting)
-        return self.result_at(point, method, pade)
+        return self.result_at(self._point(speed_kmh, track, "speed_kmh", kmh=True), method,
+                              pade)
 
     def result_at(self, point: OperatingPoint, method: str = "exact",
                   pade: PadeSettings | None = None) -> NMVResult:
         """:meth:`nmv` at a checked operating point of one speed."""
-        if len(point) != 1:
-            raise ValueError(f"point={point!r} is not allowed: expected one speed")
         vw, vu = self.variances_at(point, method, pade)
         return _result(self.plant.points, vw[0], vu[0], point, method)
 
@@ -583,8 +546,7 @@ def _result(names, vw, vu, point: OperatingPoint, method) -> NMVResult:
     for name, r, ru in zip(names, rms, rmsu):
         v = nmv_from_rms(r)
         pts[name] = PointComfort(r, ru, v, comfort_class(v))
-    kmh = point.speed_kmh if point.speed_kmh is not None else float(point.speeds_kmh[0])
-    return NMVResult(pts, kmh, point.A, method, point.weighting)
+    return NMVResult(pts, float(point.speeds_kmh[0]), point.A, method, point.weighting)
 
 
 def evaluate(

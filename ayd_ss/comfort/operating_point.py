@@ -102,7 +102,7 @@ class OperatingPoint:
 
     @classmethod
     def from_kmh(cls, speed_kmh, track="low", weighting: str = "en12299", *,
-                 name: str | None = None) -> OperatingPoint:
+                 name: str | None = None, one: bool = False) -> OperatingPoint:
         """The operating point of speeds in km/h (one speed or a 1-D sequence).
 
         Parameters
@@ -118,6 +118,8 @@ class OperatingPoint:
         name : str, optional
             The parameter named in an error message (``"speed_kmh"`` for one speed,
             ``"speeds_kmh"`` for a sequence).
+        one : bool
+            Exactly one speed, a number (a sequence is refused).
 
         Returns
         -------
@@ -133,7 +135,7 @@ class OperatingPoint:
         >>> OperatingPoint.from_kmh([36.0, 72.0]).speeds
         array([10., 20.])
         """
-        if np.ndim(speed_kmh) == 0:
+        if one or np.ndim(speed_kmh) == 0:
             v = kmh_to_ms(speed_kmh, name or "speed_kmh")
             return cls(_frozen(np.array([v])), as_spectrum(track),
                        one_of("weighting", weighting, WEIGHTINGS), float(speed_kmh))
@@ -142,7 +144,7 @@ class OperatingPoint:
 
     @classmethod
     def from_ms(cls, speeds_m_s, track="low", weighting: str = "en12299", *,
-                name: str | None = None) -> OperatingPoint:
+                name: str | None = None, one: bool = False) -> OperatingPoint:
         """The operating point of speeds in m/s (one speed or a 1-D sequence).
 
         Parameters
@@ -154,6 +156,8 @@ class OperatingPoint:
         name : str, optional
             The parameter named in an error message (``"speed"`` for one speed,
             ``"speeds"`` for a sequence).
+        one : bool
+            Exactly one speed, a number (a sequence is refused).
 
         Returns
         -------
@@ -164,7 +168,7 @@ class OperatingPoint:
         >>> OperatingPoint.from_ms(50.0, track=2e-7).A
         2e-07
         """
-        if np.ndim(speeds_m_s) == 0:
+        if one or np.ndim(speeds_m_s) == 0:
             sp = np.array([speed_ms(speeds_m_s, name or "speed")])
         else:
             sp = speeds_ms(speeds_m_s, name or "speeds")
@@ -216,8 +220,9 @@ def given_point(point: OperatingPoint, track, weighting, where: str) -> Operatin
 
 
 def user_point(speed_kmh, track, weighting, where: str) -> OperatingPoint:
-    """The one conversion of a public entry's speed (km/h), track (``"low"`` when None)
-    and weighting (``"en12299"`` when None); an :class:`OperatingPoint` passes as it is.
+    """The one conversion of a public entry's one speed (km/h), track (``"low"`` when
+    None) and weighting (``"en12299"`` when None); an :class:`OperatingPoint` of one speed
+    passes as it is.
 
     Examples
     --------
@@ -225,6 +230,9 @@ def user_point(speed_kmh, track, weighting, where: str) -> OperatingPoint:
     1.08e-06
     """
     if isinstance(speed_kmh, OperatingPoint):
+        if len(speed_kmh) != 1:
+            raise ValueError(f"speed_kmh={speed_kmh!r} is not allowed in {where}: expected "
+                             "one speed")
         return given_point(speed_kmh, track, weighting, where)
     return OperatingPoint.from_kmh(speed_kmh, "low" if track is None else track,
-                                   "en12299" if weighting is None else weighting)
+                                   "en12299" if weighting is None else weighting, one=True)
