@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._units import kmh_to_ms
 from ..model.elements import VehicleDescription
 from ..model.vehicle import Vehicle
 from .model import ComfortModel
+from .operating_point import OperatingPoint
 from .plant import Plant, PointMap
 
 __all__ = ["acceleration_psd"]
@@ -56,6 +56,6 @@ def acceleration_psd(
     """
     model = vehicle if isinstance(vehicle, ComfortModel) else ComfortModel(
         vehicle, weighting=weighting)
-    speed = kmh_to_ms(speed_kmh)
-    G = model.psd(f_hz, speed, track, weighted=weighted)
+    point = OperatingPoint.from_kmh(speed_kmh, track, model.weighting, one=True)
+    G = model.psd(f_hz, point, weighted=weighted)
     return PointMap((name, G[:, i]) for i, name in enumerate(model.point_names))

@@ -33,9 +33,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .._units import kmh_to_ms
 from .._validation import ConvergenceError, in_range, one_of, positive, positive_int
-from ..comfort.model import METHODS, ComfortModel, as_spectrum, nmv_from_rms
+from ..comfort.model import METHODS, ComfortModel, nmv_from_rms
+from ..comfort.operating_point import OperatingPoint
 from ..comfort.plant import REFERENCE_POINTS
 from ..comfort.prepared import refuse_nonlinear
 from ..dampers import is_nonlinear
@@ -138,12 +138,12 @@ class _Objective:
     linearisation.
     """
 
-    def __init__(self, k, speed, alpha_deg, spec, weighting, params, method="exact",
-                 from_rms=nmv_from_rms, law=None, speed_kmh=None):
-        self.k, self.speed, self.alpha, self.spec = k, speed, alpha_deg, spec
-        self.weighting, self.params, self.method = weighting, params, method
+    def __init__(self, k, point: OperatingPoint, alpha_deg, params, method="exact",
+                 from_rms=nmv_from_rms, law=None):
+        self.k, self.point, self.alpha = k, point, alpha_deg  # the checked speed and track
+        self.weighting, self.params, self.method = point.weighting, params, method
         self.from_rms = from_rms  # the index's formula (registry)
-        self.law, self.speed_kmh = law, speed_kmh  # km/h: the linearisation's own edge
+        self.law = law
         self.cache: dict[float, np.ndarray] = {}
         self.lins: dict[float, object] = {}
 
@@ -151,23 +151,24 @@ class _Objective:
         if c not in self.cache:
             if self.law is None:
                 veh = Vehicle.from_paper(self.k, c, self.alpha, params=self.params)
-                vw, _ = ComfortModel(veh, weighting=self.weighting).variances(
-                    self.speed, self.spec, method=self.method)
+                vw = ComfortModel(veh, weighting=self.weighting).variances_at(
+                    self.point, self.method)[0][0]
             else:
-                from ..comfort.equivalent_linear import linearise
+                from ..comfort.equivalent_linear import linearise_at
 
                 veh = Vehicle(params=self.params, damper=self.law.with_damping(c),
                               alpha_deg=self.alpha)
-                lin = linearise(veh, self.speed_kmh, self.spec, weighting=self.weighting)
+                lin = linearise_at(veh, self.point)
                 vw = lin.variances[0]
                 self.lins[c] = lin
             self.cache[c] = np.asarray(self.from_rms(np.sqrt(vw)), dtype=float)
         return self.cache[c]
 
 
-def _no_ayd(speed, spec, weighting, params, method="exact", from_rms=nmv_from_rms) -> np.ndarray:
+def _no_ayd(point: OperatingPoint, params, method="exact",
+            from_rms=nmv_from_rms) -> np.ndarray:
     veh = Vehicle.from_paper(anti_yaw=False, params=params)
-    vw, _ = ComfortModel(veh, weighting=weighting).variances(speed, spec, method=method)
+    vw = ComfortModel(veh, weighting=point.weighting).variances_at(point, method)[0][0]
     return np.asarray(from_rms(np.sqrt(vw)), dtype=float)
 
 
@@ -331,8 +332,6 @@ def _optima(k, points, speed_kmh, alpha_deg, bounds, track, weighting, params, r
     refuse_nonlinear(params, "optimal_damping", "a VehicleParameters as params, and the "
                      "nonlinear law as damper=")
     k = positive("k", k, "N/m")
-    speed = kmh_to_ms(speed_kmh)
-    speed_kmh = float(speed_kmh)
     alpha_deg = in_range("alpha_deg", alpha_deg, 0.0, 90.0, "deg")
     points = [_point_name(p) for p in points]
     lo, hi = _check_bounds(bounds)
@@ -343,17 +342,18 @@ def _optima(k, points, speed_kmh, alpha_deg, bounds, track, weighting, params, r
     one_of("weighting", weighting, WEIGHTINGS)
     one_of("method", method, METHODS)
     weighting, from_rms = _index(index, weighting)
-    spec = as_spectrum(track)
-    obj = _Objective(k, speed, alpha_deg, spec, weighting, params, method, from_rms, law,
-                     speed_kmh)
-    base = _no_ayd(speed, spec, weighting, params, method, from_rms)
+    # the one conversion of the speed ((0, 600] km/h) and track for every evaluation
+    point = OperatingPoint.from_kmh(speed_kmh, track, weighting, one=True)
+    speed_kmh = float(speed_kmh)
+    obj = _Objective(k, point, alpha_deg, params, method, from_rms, law)
+    base = _no_ayd(point, params, method, from_rms)
     out = []
     for p in points:
         ip = _POINTS.index(p)
         c, f = _search(obj, ip, lo, hi, rtol, grid_points)
         extra = {"method": method} if law is None else _nonlinear_optimum(obj, c)
         out.append(OptimalDamping(c=c, nmv=f, k=k, point=p, speed_kmh=speed_kmh,
-                                  alpha_deg=alpha_deg, track_A=getattr(spec, "A", None),
+                                  alpha_deg=alpha_deg, track_A=point.A,
                                   nmv_no_ayd=float(base[ip]), evaluations=len(obj.cache),
                                   index=index, **extra))
     return out
