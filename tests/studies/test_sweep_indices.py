@@ -89,18 +89,16 @@ def test_a_failed_configuration_is_a_status_for_every_index(monkeypatch):
     import ayd_ss.studies.sweep.tasks as tasks
     from ayd_ss.dampers import Zener
 
-    real = tasks.ComfortModel.variances
+    real = tasks.ComfortModel.variances_at  # what a task calls, at its checked speeds
 
-    def fails_at_300(self, speed, *args, **kwargs):
-        if abs(speed * 3.6 - 300.0) < 1e-9:
+    def fails_at_300(self, point, *args, **kwargs):
+        if len(point) > 1:
+            raise ValueError("one by one")  # no batch: the speeds one at a time
+        if abs(point.speeds[0] * 3.6 - 300.0) < 1e-9:
             raise ValueError("not physical")
-        return real(self, speed, *args, **kwargs)
+        return real(self, point, *args, **kwargs)
 
-    def no_batch(self, *args, **kwargs):
-        raise ValueError("one by one")
-
-    monkeypatch.setattr(tasks.ComfortModel, "variances", fails_at_300)
-    monkeypatch.setattr(tasks.ComfortModel, "variances_batch", no_batch)
+    monkeypatch.setattr(tasks.ComfortModel, "variances_at", fails_at_300)
     ds = sweep([120.0, 300.0], damper=Zener(1e7, 1e7, 5e5), index=["wz", "nmv", "iso2631"],
                jobs=1, progress=False)
     bad, good = ds.sel(speed_kmh=300.0), ds.sel(speed_kmh=120.0)

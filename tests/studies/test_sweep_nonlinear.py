@@ -187,14 +187,14 @@ def test_a_linearisation_that_fails_is_a_status_not_a_number(monkeypatch):
     import ayd_ss.comfort.equivalent_linear as el
     from ayd_ss._validation import ConvergenceError
 
-    real = el.linearise
+    real = el.linearise_at  # what a task calls, at its checked operating point
 
-    def fails_at_250(vehicle, speed_kmh, *args, **kw):
-        if speed_kmh == 250.0:
+    def fails_at_250(vehicle, point, *args, **kw):
+        if point.speed_kmh == 250.0:
             raise ConvergenceError("equivalent linearisation did not converge in 40 iterations")
-        return real(vehicle, speed_kmh, *args, **kw)
+        return real(vehicle, point, *args, **kw)
 
-    monkeypatch.setattr(el, "linearise", fails_at_250)
+    monkeypatch.setattr(el, "linearise_at", fails_at_250)
     ds = sweep(SPEEDS, damper=BlowOffDamper(K_S, C1, C2, 0.01), index=["nmv", "wz"], jobs=1,
                progress=False)
     bad, good = ds.sel(speed_kmh=250.0), ds.sel(speed_kmh=150.0)
