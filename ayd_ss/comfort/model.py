@@ -546,7 +546,8 @@ def _result(names, vw, vu, point: OperatingPoint, method) -> NMVResult:
     for name, r, ru in zip(names, rms, rmsu):
         v = nmv_from_rms(r)
         pts[name] = PointComfort(r, ru, v, comfort_class(v))
-    return NMVResult(pts, float(point.speeds_kmh[0]), point.A, method, point.weighting)
+    return NMVResult(pts, point.speed_kmh or float(point.speeds_kmh[0]), point.A, method,
+                     point.weighting)
 
 
 def evaluate(

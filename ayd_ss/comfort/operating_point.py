@@ -11,6 +11,7 @@ a spectrum (:func:`as_spectrum`) and the weighting is one of
 
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -54,7 +55,22 @@ def _frozen(speeds: np.ndarray) -> np.ndarray:
     return speeds
 
 
-@dataclass(frozen=True, eq=False)
+_pack = struct.Struct("d").pack
+_NUMBERS = (float, int, np.floating, np.integer)
+
+
+def _one(v: float) -> np.ndarray:
+    """``[v]`` as a read-only array: a view of immutable bytes (cheaper than a flag)."""
+    return np.frombuffer(_pack(v))
+
+
+def _weighting(weighting) -> str:
+    if type(weighting) is str and weighting in WEIGHTINGS:  # the usual case, at once
+        return weighting
+    return one_of("weighting", weighting, WEIGHTINGS)
+
+
+@dataclass(frozen=True, eq=False, slots=True)
 class OperatingPoint:
     """Running speeds, track spectrum and comfort weighting, checked and in SI units.
 
@@ -135,12 +151,11 @@ class OperatingPoint:
         >>> OperatingPoint.from_kmh([36.0, 72.0]).speeds
         array([10., 20.])
         """
-        if one or np.ndim(speed_kmh) == 0:
+        if one or isinstance(speed_kmh, _NUMBERS) or np.ndim(speed_kmh) == 0:
             v = kmh_to_ms(speed_kmh, name or "speed_kmh")
-            return cls(_frozen(np.array([v])), as_spectrum(track),
-                       one_of("weighting", weighting, WEIGHTINGS), float(speed_kmh))
+            return cls(_one(v), as_spectrum(track), _weighting(weighting), float(speed_kmh))
         return cls(_frozen(speeds_kmh_to_ms(speed_kmh, name or "speeds_kmh")),
-                   as_spectrum(track), one_of("weighting", weighting, WEIGHTINGS))
+                   as_spectrum(track), _weighting(weighting))
 
     @classmethod
     def from_ms(cls, speeds_m_s, track="low", weighting: str = "en12299", *,
@@ -168,13 +183,14 @@ class OperatingPoint:
         >>> OperatingPoint.from_ms(50.0, track=2e-7).A
         2e-07
         """
-        if one or np.ndim(speeds_m_s) == 0:
-            sp = np.array([speed_ms(speeds_m_s, name or "speed")])
+        if one or isinstance(speeds_m_s, _NUMBERS) or np.ndim(speeds_m_s) == 0:
+            sp = _one(speed_ms(speeds_m_s, name or "speed"))
         else:
             sp = speeds_ms(speeds_m_s, name or "speeds")
             if sp is speeds_m_s or sp.base is not None:  # never freeze the caller's array
                 sp = sp.copy()
-        return cls(_frozen(sp), as_spectrum(track), one_of("weighting", weighting, WEIGHTINGS))
+            _frozen(sp)
+        return cls(sp, as_spectrum(track), _weighting(weighting))
 
     @property
     def speeds_kmh(self) -> np.ndarray:
@@ -200,8 +216,8 @@ class OperatingPoint:
 
     def with_weighting(self, weighting: str) -> OperatingPoint:
         """The same speeds and track with another weighting (checked)."""
-        return OperatingPoint(self.speeds, self.spectrum,
-                              one_of("weighting", weighting, WEIGHTINGS), self.speed_kmh)
+        return OperatingPoint(self.speeds, self.spectrum, _weighting(weighting),
+                              self.speed_kmh)
 
     def __repr__(self) -> str:
         track = getattr(self.spectrum, "name", "") or repr(self.spectrum)
