@@ -166,13 +166,10 @@ class OperatingPoint:
         ----------
         speeds_m_s : float or array_like (n,)
             m/s, each finite and in (0, 600 km/h].
-        track, weighting
+        track, weighting, one
             As :meth:`from_kmh`.
         name : str, optional
-            The parameter named in an error message (``"speed"`` for one speed,
-            ``"speeds"`` for a sequence).
-        one : bool
-            Exactly one speed, a number (a sequence is refused).
+            As :meth:`from_kmh`; by default ``"speed"`` or ``"speeds"``.
 
         Returns
         -------
