@@ -267,3 +267,16 @@ def test_below_the_edge_nothing_is_checked(monkeypatch):
     ComfortModel(ayd_ss.Vehicle(damper=None)).variances_at(ok[1:], "frequency")  # (slow)
     m.result_at(ok[1:])
     assert counter.checks == [] and counter.points == 0
+
+
+def test_lateral_comfort_has_the_one_speed_bound():
+    """Lateral comfort took any positive speed: now (0, 600] km/h, the one message."""
+    from ayd_ss.lateral import LateralVehicle
+    from ayd_ss.lateral.comfort import lateral_variances
+
+    with pytest.raises(ValueError, match=r"^speed_kmh=700\.0 " + re.escape(MESSAGE) + "$"):
+        lateral_comfort(700.0)
+    expected = _units_message(_units.speed_ms, 700 / 3.6, "speed")
+    with pytest.raises(ValueError) as exc:
+        lateral_variances(LateralVehicle(), 700 / 3.6)
+    assert str(exc.value) == expected
