@@ -347,6 +347,9 @@ def pytest_collection_modifyitems(config, items):
         slow = SLOW_TESTS.get(path, ())
         if path in SLOW_FILES or name in slow or item.name in slow:
             item.add_marker(pytest.mark.slow)
+        if "drawn_report" in getattr(item, "fixturenames", ()):
+            # one worker of `pytest -n 2 --dist loadgroup` builds the shared report once
+            item.add_marker(pytest.mark.xdist_group("drawn_report"))
 
 
 @pytest.fixture(scope="session", autouse=True)
