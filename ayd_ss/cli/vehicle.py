@@ -106,7 +106,8 @@ def run_show(args: argparse.Namespace) -> int:
         lines += ["", "lateral model: none (no [lateral] table; ayd-ss stability and design "
                       "need one, see ayd-ss vehicle template)"]
     else:
-        lines += ["", "lateral model ([lateral]; mc, mb, ac, ab from [parameters]):"]
+        lines += ["", "lateral model ([lateral]; mc, mb, ac, ab, Lc from [parameters], "
+                      "output points as above):"]
         for key, value in lat.items():
             text = str(value).lower() if isinstance(value, bool) else _g(float(value))
             lines.append(f"  {key:<24} {text:>12}   {_LATERAL_NOTES[key]}")

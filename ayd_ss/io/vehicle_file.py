@@ -10,7 +10,7 @@ The format (every section optional; SI units, angles in degrees)::
     bending_modes = 1         # 0 = rigid carbody; 1..4 free-free Euler-Bernoulli modes
     damping_ratios = [0.015]  # optional, one per mode
 
-    [[points]]                # output points; default C (0), B1 (+ac), B2 (-ac)
+    [[points]]                # output points of both models; default C (0), B1 (+ac), B2 (-ac)
     name = "C"
     x_m = 0.0                 # forward from the carbody centre, within the carbody
     label = "center"          # optional display name
@@ -109,6 +109,7 @@ _LATERAL_NOTES = {
     "kspsi": "secondary yaw stiffness per bogie, N m/rad",
     "cspsi": "secondary yaw damping per bogie, N m s/rad",
     "d_a": "lateral offset of each anti-yaw damper, m",
+    "Lc": "carbody length, m (from [parameters])",
 }
 _IDENT_EQ = re.compile(r"[A-Za-z_][A-Za-z0-9_\[\]]*=")
 
@@ -267,8 +268,9 @@ def _lateral(table: dict, source: str, params: VehicleParameters) -> LateralPara
 
 def load_lateral(path: str | os.PathLike, *, required: bool = True):
     """Read the lateral model of a vehicle file: its ``[lateral]`` table, with the masses
-    and geometry it shares with the vertical model (``mc``, ``mb``, ``ac``, ``ab``) from
-    ``[parameters]`` (see :mod:`ayd_ss.lateral`).
+    and geometry it shares with the vertical model (``mc``, ``mb``, ``ac``, ``ab``, ``Lc``)
+    from ``[parameters]`` (see :mod:`ayd_ss.lateral`). The file's ``[[points]]`` are the
+    output points of both models (:meth:`ayd_ss.lateral.LateralVehicle.from_file`).
 
     Parameters
     ----------
@@ -464,8 +466,9 @@ def _lateral_lines(lateral: LateralParameters, params: VehicleParameters) -> lis
                              f"contradicts the vehicle's {key}={getattr(params, key)!r}; "
                              "expected one set of masses and one geometry")
     out = ["# The lateral model (ayd-ss stability, ayd-ss design; ayd_ss.lateral). Its masses",
-           "# and geometry mc, mb, ac and ab are those of [parameters]; a different value",
-           "# here is refused. ayd_ss.lateral.LateralParameters gives the defaults' sources.",
+           "# and geometry mc, mb, ac, ab and Lc are those of [parameters], its output points",
+           "# the [[points]]; a different value here is refused.",
+           "# ayd_ss.lateral.LateralParameters gives the defaults' sources.",
            "[lateral]"]
     for f in fields(LateralParameters):
         if f.name in SHARED_FIELDS:
@@ -484,7 +487,7 @@ def vehicle_to_toml(vehicle, lateral: LateralParameters | None = None) -> str:
     vehicle : Vehicle
     lateral : LateralParameters, optional
         The lateral model, written as a ``[lateral]`` table (its ``mc``, ``mb``, ``ac``,
-        ``ab`` must be the vehicle's; they are read from ``[parameters]``).
+        ``ab``, ``Lc`` must be the vehicle's; they are read from ``[parameters]``).
 
     Examples
     --------

@@ -75,7 +75,8 @@ def lateral_plant(vehicle: LateralVehicle, speed: float) -> Plant:
 
     Its inputs are the alignments ``y_j`` of the wheelsets (in the plant's ``z_j`` slots; the
     model has no rate input, so the ``z_dot_j`` columns are zero) and its outputs the
-    lateral carbody accelerations at C, B1, B2. Any number of wheelsets.
+    lateral carbody accelerations at the vehicle's output points
+    (:attr:`LateralVehicle.point_names`, default C, B1, B2). Any number of wheelsets.
 
     Parameters
     ----------
@@ -88,12 +89,13 @@ def lateral_plant(vehicle: LateralVehicle, speed: float) -> Plant:
     Plant
     """
     A, B, C, D = vehicle.matrices(speed)
-    npt, nw = len(POINTS), B.shape[1]
+    names = vehicle.point_names
+    npt, nw = len(names), B.shape[1]
     if np.any(D[:npt]):
         raise AssertionError("carbody acceleration has a direct feed-through")  # by design
     Bz = np.zeros((A.shape[0], 2 * nw))
     Bz[:, :nw] = B
-    return Plant.of(A, Bz, C[:npt], np.zeros((npt, 2 * nw)), POINTS,
+    return Plant.of(A, Bz, C[:npt], np.zeros((npt, 2 * nw)), names,
                     (f"w{j + 1}" for j in range(nw)), vehicle.params.wheelset_positions,
                     vehicle.state_names)
 
@@ -101,7 +103,7 @@ def lateral_plant(vehicle: LateralVehicle, speed: float) -> Plant:
 def lateral_variances(vehicle: LateralVehicle, speed: float,
                       track: str | float | TrackSpectrum = "low", *, method: str = "exact",
                       pade: PadeSettings | None = None) -> dict[str, tuple[float, float]]:
-    """Variances of the lateral carbody acceleration at C, B1, B2.
+    """Variances of the lateral carbody acceleration at the vehicle's output points.
 
     The lateral plant (:func:`lateral_plant`) with the ``Wd`` weighting goes through the
     variance methods of the vertical model (:data:`ayd_ss.comfort.methods.METHODS`): the
@@ -122,8 +124,9 @@ def lateral_variances(vehicle: LateralVehicle, speed: float,
     Returns
     -------
     PointMap
-        ``{point: (var_weighted, var_unweighted)}`` in (m/s^2)^2, weighting Wd, keyed
-        ``C``, ``B1``, ``B2`` (``"center"``, ``"front"``, ``"rear"`` also find them).
+        ``{point: (var_weighted, var_unweighted)}`` in (m/s^2)^2, weighting Wd, keyed by
+        the vehicle's point names (:attr:`LateralVehicle.point_names`; by default ``C``,
+        ``B1``, ``B2``, which ``"center"``, ``"front"``, ``"rear"`` also find).
 
     Raises
     ------
@@ -145,7 +148,7 @@ def lateral_variances(vehicle: LateralVehicle, speed: float,
         raise UnstableSystemError(f"method {method!r} gave non-physical lateral variances "
                                   f"{vw.tolist()}, {vu.tolist()} at {speed * 3.6:g} km/h")
     return PointMap({name: (float(vw[0, p]), float(vu[0, p]))
-                     for p, name in enumerate(POINTS)})
+                     for p, name in enumerate(plant.points)})
 
 
 @dataclass(frozen=True)

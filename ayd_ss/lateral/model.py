@@ -15,7 +15,9 @@ Derivation and sign conventions: ``docs/model.md`` (the lateral model). In short
   ``xi = S q'/V + R q - T y_t`` and generalised forces ``Q = -S^T K xi`` (+ optional
   gravitational stiffness). ``R != S``: the contact is not an element (not reciprocal).
 * input: the lateral alignment ``yt_wj`` under each wheelset (m); outputs: carbody lateral
-  acceleration ``ay_<point>`` (m/s^2) and displacement ``y_<point>`` (m) at C, B1, B2.
+  acceleration ``ay_<point>`` (m/s^2) and displacement ``y_<point>`` (m) at each output
+  point (:class:`~ayd_ss.model.layout.Point`, default C, B1, B2). A point at ``x`` moves
+  laterally by ``y_c + x psi_c`` (the carbody is rigid in the lateral plane).
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ from ..dampers.passivity import warn_if_not_passive
 from ..excitation.delays import PadeSettings, wheelset_delay_matrices
 from ..model.assembly import assemble
 from ..model.elements import Coordinate, Element, OutputPoint, VehicleDescription
+from ..model.layout import Point, check_points, default_points
 from ..model.vehicle import _DEFAULT, paper_damper  # the vertical model's damper defaults
 from .parameters import LateralParameters
 
@@ -49,11 +52,13 @@ COORDINATES = tuple(
     + [n for b in BOGIES for n in (f"y_{b}", f"psi_{b}")] + ["y_c", "psi_c"])
 """Generalised coordinates, in state order (m and rad)."""
 POINTS = ("C", "B1", "B2")
-"""Carbody output points: centre, above bogie 1 (front), above bogie 2 (rear)."""
+"""Names of the default output points: centre, above bogie 1 (front), above bogie 2 (rear)
+(:func:`~ayd_ss.model.layout.default_points`, as for the vertical model)."""
 
 
 def lateral_description(p: LateralParameters, damper: DamperModel | ct.StateSpace | None,
-                        alpha: float) -> VehicleDescription:
+                        alpha: float, points: tuple[Point, ...] | None = None
+                        ) -> VehicleDescription:
     """The suspension of the lateral model as a :class:`VehicleDescription`.
 
     The wheel-rail contact is not part of it (see :meth:`LateralVehicle.matrices`).
@@ -67,10 +72,22 @@ def lateral_description(p: LateralParameters, damper: DamperModel | ct.StateSpac
         Mounting angle to the horizontal in rad (SI, as the vertical model's layout builder;
         :class:`LateralVehicle` takes ``alpha_deg`` in degrees and converts once); the
         longitudinal component ``cos alpha`` acts in the lateral model.
+    points : tuple of Point, optional
+        Output points (default C, B1, B2 at ``0``, ``+ac``, ``-ac``); validated by the
+        caller (:class:`LateralVehicle` runs :func:`~ayd_ss.model.layout.check_points`).
+        Each point's row is ``y_c + x psi_c``.
 
     Returns
     -------
     VehicleDescription
+
+    Examples
+    --------
+    >>> from ayd_ss.lateral import LateralParameters, lateral_description
+    >>> from ayd_ss.model.layout import Point
+    >>> d = lateral_description(LateralParameters(), None, 0.0, (Point("seat", 5.0),))
+    >>> d.points[0].name, dict(d.points[0].row)
+    ('seat', {'y_c': 1.0, 'psi_c': 5.0})
     """
     xw = p.wheelset_positions
     xb = (p.ac, -p.ac)
@@ -116,10 +133,12 @@ def lateral_description(p: LateralParameters, damper: DamperModel | ct.StateSpac
                 elements.append(Element(
                     f"ayd_{b}_{side}", {f"psi_{b}": -s * p.d_a * ca, "psi_c": s * p.d_a * ca},
                     law=damper, group="anti_yaw"))
-    points = (OutputPoint("C", {"y_c": 1.0}, 0.0, "carbody centre"),
-              OutputPoint("B1", {"y_c": 1.0, "psi_c": p.ac}, p.ac, "above bogie 1"),
-              OutputPoint("B2", {"y_c": 1.0, "psi_c": -p.ac}, -p.ac, "above bogie 2"))
-    return VehicleDescription(tuple(coords), tuple(elements), WHEELSETS, points, xw)
+    # a point at x on the (laterally rigid) carbody: y = y_c + x psi_c
+    out_points = tuple(
+        OutputPoint(pt.name, {"y_c": 1.0, "psi_c": pt.x_m} if pt.x_m else {"y_c": 1.0},
+                    pt.x_m, f"carbody {pt.label or pt.name} (x={pt.x_m:+g} m)", pt.label)
+        for pt in (points if points is not None else default_points(p)))
+    return VehicleDescription(tuple(coords), tuple(elements), WHEELSETS, out_points, xw)
 
 
 def _contact_matrices(p: LateralParameters):
@@ -157,6 +176,11 @@ class LateralVehicle:
     alpha_deg : float
         Mounting angle of the dampers to the horizontal, degrees in ``[0, 90]``
         (default 10), as for :class:`~ayd_ss.model.vehicle.Vehicle`. Keyword only.
+    points : sequence of Point, optional
+        Output points on the carbody (:class:`~ayd_ss.model.layout.Point`, the vertical
+        model's), checked as there (:func:`~ayd_ss.model.layout.check_points`: unique
+        names, positions within ``params.Lc``); default ``C`` (``x = 0``), ``B1``
+        (``+ac``) and ``B2`` (``-ac``), which follow ``params.ac``. Keyword only.
 
     Attributes
     ----------
@@ -167,11 +191,13 @@ class LateralVehicle:
     -----
     The conventions of :class:`~ayd_ss.model.vehicle.Vehicle`: the constructors
     :meth:`from_paper` (Maxwell ``k``, ``c`` at ``alpha_deg``, or any ``damper``) and
-    :meth:`from_file`; the mounting angle in degrees; outputs and results keyed by the
-    point names ``C``, ``B1``, ``B2`` (``center``, ``front``, ``rear`` are accepted where a
-    point is looked up). The user-facing methods :meth:`system`, :meth:`track_system` and
-    :meth:`eigenvalues` take the running speed as ``speed_kmh`` (km/h, in (0, 600]), as
-    the top-level functions do; :meth:`matrices` is the numpy kernel, in SI (m/s).
+    :meth:`from_file`; the mounting angle in degrees; the output points
+    (``points=``, the same :class:`~ayd_ss.model.layout.Point` objects and checks); outputs
+    and results keyed by the point names (by default ``C``, ``B1``, ``B2``; ``center``,
+    ``front``, ``rear`` are accepted where a point is looked up). The user-facing methods
+    :meth:`system`, :meth:`track_system` and :meth:`eigenvalues` take the running speed as
+    ``speed_kmh`` (km/h, in (0, 600]), as the top-level functions do; :meth:`matrices` is
+    the numpy kernel, in SI (m/s).
 
     Examples
     --------
@@ -183,11 +209,16 @@ class LateralVehicle:
     28
     >>> LateralVehicle.from_paper(1e7, 5e5, 10.0).system(speed_kmh=200.0).nstates
     32
+    >>> from ayd_ss import Point
+    >>> seats = [Point("C", 0.0), Point("seat_front", 12.0, "front seat")]
+    >>> LateralVehicle(points=seats).system(speed_kmh=200.0).output_labels
+    ['ay_C', 'ay_seat_front', 'y_C', 'y_seat_front']
     """
 
     params: LateralParameters = field(default_factory=LateralParameters)
     damper: DamperModel | ct.StateSpace | None = field(default_factory=lambda: Maxwell(1e7, 5e5))
     alpha_deg: float = 10.0
+    points: tuple[Point, ...] | None = None
 
     def __init__(
         self,
@@ -196,6 +227,7 @@ class LateralVehicle:
         alpha: float | None = None,
         *,
         alpha_deg: float | None = None,
+        points=None,
     ) -> None:
         if params is None:
             params = LateralParameters()
@@ -203,6 +235,8 @@ class LateralVehicle:
             raise ValueError(f"params={params!r} is not allowed: expected a "
                              "LateralParameters")
         alpha_deg = mounting_angle_deg(alpha_deg, alpha, "LateralVehicle")  # degrees at the edge
+        if points is not None:
+            points = check_points(points, params)
         if damper is _DEFAULT:
             damper = Maxwell(1e7, 5e5)
         elif damper is not None:
@@ -211,6 +245,7 @@ class LateralVehicle:
         object.__setattr__(self, "params", params)
         object.__setattr__(self, "damper", damper)
         object.__setattr__(self, "alpha_deg", alpha_deg)
+        object.__setattr__(self, "points", points)
 
     @property
     def alpha(self) -> float:
@@ -227,6 +262,7 @@ class LateralVehicle:
         anti_yaw: bool = True,
         params: LateralParameters | None = None,
         damper: DamperModel | ct.StateSpace | None = None,
+        points=None,
     ) -> LateralVehicle:
         """The coach with its anti-yaw dampers (user units: degrees), as
         :meth:`Vehicle.from_paper <ayd_ss.model.vehicle.Vehicle.from_paper>`.
@@ -238,14 +274,21 @@ class LateralVehicle:
             Maxwell ``k`` (N/m, default 1e7) and ``c`` (N s/m, default 5e5), the angle
             in degrees, ``anti_yaw=False`` for none, or any damper law instead of ``k, c``.
         params : LateralParameters, optional
+        points : sequence of Point, optional
+            Output points (see :class:`LateralVehicle`).
 
         Examples
         --------
         >>> from ayd_ss.lateral import LateralVehicle
         >>> LateralVehicle.from_paper(anti_yaw=False).damper is None
         True
+        >>> from ayd_ss import Point
+        >>> veh = LateralVehicle.from_paper(points=[Point("end", -13.0, "rear end")])
+        >>> veh.system(speed_kmh=160.0).output_labels
+        ['ay_end', 'y_end']
         """
-        return cls(params, paper_damper(k, c, damper, anti_yaw), alpha_deg=alpha_deg)
+        return cls(params, paper_damper(k, c, damper, anti_yaw), alpha_deg=alpha_deg,
+                   points=points)
 
     @classmethod
     def from_kc(cls, *, k: float = 1e7, c: float = 5e5, alpha_deg: float = 10.0,
@@ -261,25 +304,27 @@ class LateralVehicle:
     @classmethod
     def from_file(cls, path) -> LateralVehicle:
         """The lateral model of a vehicle file: its ``[lateral]`` table
-        (:func:`~ayd_ss.io.vehicle_file.load_lateral`) with the file's anti-yaw damper
-        and mounting angle (:func:`ayd_ss.load_vehicle`).
+        (:func:`~ayd_ss.io.vehicle_file.load_lateral`) with the file's anti-yaw damper,
+        mounting angle and output points (``[[points]]``, the same points as the vertical
+        model's; :func:`ayd_ss.load_vehicle`).
 
         Examples
         --------
         >>> from ayd_ss.lateral import LateralVehicle
         >>> lv = LateralVehicle.from_file("reference")
-        >>> lv.params.conicity, lv.alpha_deg
-        (0.15, 10.0)
+        >>> lv.params.conicity, lv.alpha_deg, [p.name for p in lv.description.points]
+        (0.15, 10.0, ['C', 'B1', 'B2'])
         """
         from ..io.vehicle_file import load_lateral, load_vehicle
 
         vehicle = load_vehicle(path)
-        return cls(load_lateral(path), vehicle.damper, alpha_deg=vehicle.alpha_deg)
+        return cls(load_lateral(path), vehicle.damper, alpha_deg=vehicle.alpha_deg,
+                   points=vehicle.points)
 
     @cached_property
     def description(self) -> VehicleDescription:
         """The suspension description (see :func:`lateral_description`)."""
-        return lateral_description(self.params, self.damper, self.alpha)
+        return lateral_description(self.params, self.damper, self.alpha, self.points)
 
     @cached_property
     def _base(self):
@@ -317,7 +362,7 @@ class LateralVehicle:
         A[n:2 * n, n:2 * n] += Cv / v
         P = np.array([[1.0 if c == "y_c" else (pt.xi if c == "psi_c" else 0.0)
                        for c in COORDINATES] for pt in self.description.points])
-        npnt = len(POINTS)
+        npnt = len(self.description.points)
         C = np.zeros((2 * npnt, A.shape[0]))
         D = np.zeros((2 * npnt, B.shape[1]))
         C[:npnt] = P @ A[n:2 * n]
@@ -328,6 +373,15 @@ class LateralVehicle:
     @property
     def state_names(self) -> list[str]:
         return list(self._base[3].states)
+
+    @property
+    def point_names(self) -> tuple[str, ...]:
+        """Names of the output points, in output order (default ``C``, ``B1``, ``B2``)."""
+        return tuple(pt.name for pt in self.description.points)
+
+    def _output_names(self) -> list[str]:
+        names = self.point_names
+        return [f"ay_{p}" for p in names] + [f"y_{p}" for p in names]
 
     @staticmethod
     def _speed(method: str, speed, speed_kmh) -> float:
@@ -363,12 +417,13 @@ class LateralVehicle:
         control.StateSpace
             States: ``q``, ``q_dot``, then the anti-yaw dampers' internal states. Inputs
             ``yt_w1..yt_w4``: lateral alignment under each wheelset (m). Outputs
-            ``ay_C, ay_B1, ay_B2`` (carbody lateral acceleration, m/s^2) and
-            ``y_C, y_B1, y_B2`` (lateral displacement, m).
+            ``ay_<point>`` (carbody lateral acceleration, m/s^2) then ``y_<point>``
+            (lateral displacement, m) for each output point: by default
+            ``ay_C, ay_B1, ay_B2, y_C, y_B1, y_B2``.
         """
         A, B, C, D = self.matrices(self._speed("system", speed, speed_kmh))
         return ct.ss(A, B, C, D, inputs=[f"yt_{w}" for w in WHEELSETS],
-                     outputs=[f"ay_{p}" for p in POINTS] + [f"y_{p}" for p in POINTS],
+                     outputs=self._output_names(),
                      states=self.state_names, name="lateral")
 
     def eigenvalues(self, speed: float | None = None, *,
@@ -417,7 +472,7 @@ class LateralVehicle:
         Dt = D @ Dd
         states = self.state_names + [f"pade_x{i}" for i in range(nd)]
         return ct.ss(At, Bt, Ct, Dt, inputs=["eta", "eta_dot"],
-                     outputs=[f"ay_{p}" for p in POINTS] + [f"y_{p}" for p in POINTS],
+                     outputs=self._output_names(),
                      states=states, name="lateral_track")
 
 

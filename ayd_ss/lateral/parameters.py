@@ -38,6 +38,10 @@ Values that neither source gives, chosen and stated here:
   longitudinal, lateral), unverified against the paper;
 * anti-yaw dampers: lateral offset ``d_a = 1.3 m`` from the vehicle centre line (a typical
   bracket position outside the bogie frame).
+
+The carbody length ``Lc = 26.4 m`` is the vertical model's (Table 2): one coach, one
+length. It does not enter the lateral dynamics; it bounds where output points may lie
+(:func:`~ayd_ss.model.layout.check_points`), as for the vertical model.
 """
 
 from __future__ import annotations
@@ -46,15 +50,20 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 
-from .._validation import nonnegative, positive
-from ..model.parameters import VehicleParameters, delays_behind_leading, two_bogie_wheelsets
+from .._validation import in_range, nonnegative, positive
+from ..model.parameters import (
+    PARAMETER_RANGES,
+    VehicleParameters,
+    delays_behind_leading,
+    two_bogie_wheelsets,
+)
 
 __all__ = ["LateralParameters", "lateral_parameters_from_mapping", "GRAVITY", "SHARED_FIELDS"]
 
 GRAVITY = 9.81
 """Standard gravity for the (optional) gravitational stiffness, m/s^2."""
 
-SHARED_FIELDS = ("mc", "mb", "ac", "ab")
+SHARED_FIELDS = ("mc", "mb", "ac", "ab", "Lc")
 """Fields the lateral model shares with :class:`~ayd_ss.VehicleParameters`: one vehicle has
 one set of masses and one geometry, so a vehicle file gives them once, in ``[parameters]``."""
 
@@ -103,6 +112,11 @@ class LateralParameters:
         carbody (``2 kx ds^2`` of longitudinal springs ``kx`` at semi-spacing ``ds``).
     d_a : float
         Lateral offset of each anti-yaw damper from the centre line (m).
+    Lc : float
+        Carbody length (m), in the vertical model's range (5 to 50 m), with the outer
+        wheelsets under the carbody (``ac + ab <= Lc/2``). It bounds the output points
+        (:class:`~ayd_ss.lateral.LateralVehicle` ``points=``); default 26.4, the vertical
+        model's (Table 2).
 
     Examples
     --------
@@ -138,6 +152,7 @@ class LateralParameters:
     kspsi: float = 0.32e6
     cspsi: float = 0.0
     d_a: float = 1.3
+    Lc: float = 26.4
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -146,10 +161,18 @@ class LateralParameters:
                 if not isinstance(v, bool):
                     raise ValueError(f"{f.name}={v!r} is not allowed: expected true or false")
                 continue
+            if f.name == "Lc":  # the vertical model's range: one coach, one rule
+                lo, hi, unit = PARAMETER_RANGES["Lc"]
+                object.__setattr__(self, "Lc", in_range("Lc", v, lo, hi, unit))
+                continue
             check = nonnegative if f.name in _NONNEG_FIELDS else positive
             object.__setattr__(self, f.name, check(f.name, v))
         if self.ab >= self.ac:
             raise ValueError(f"ab={self.ab:g} is not allowed: expected a value < ac={self.ac:g}")
+        if self.ac + self.ab > self.Lc / 2.0:
+            raise ValueError(
+                f"ac+ab={self.ac + self.ab:g} m is not allowed: the outer wheelsets must lie "
+                f"within the carbody, ac+ab <= Lc/2={self.Lc / 2.0:g} m")
 
     @property
     def axle_load(self) -> float:
@@ -201,8 +224,8 @@ def lateral_parameters_from_mapping(mapping: Mapping, source: str = "vehicle fil
         Named in error messages (e.g. the file path).
     vertical : VehicleParameters, optional
         The same vehicle's ``[parameters]``. The shared quantities (:data:`SHARED_FIELDS`:
-        ``mc``, ``mb``, ``ac``, ``ab``) are then taken from it; a table value that differs
-        from it is refused.
+        ``mc``, ``mb``, ``ac``, ``ab``, ``Lc``) are then taken from it; a table value that
+        differs from it is refused.
 
     Returns
     -------

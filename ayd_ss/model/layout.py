@@ -20,6 +20,7 @@ import re
 from dataclasses import dataclass
 from functools import lru_cache
 from types import MappingProxyType
+from typing import Protocol
 
 from .._lazy import control as ct
 from .._validation import as_float
@@ -89,13 +90,25 @@ def default_points(params: VehicleParameters) -> tuple[Point, ...]:
             Point("B2", -params.ac, "rear"))
 
 
-def check_points(points, params: VehicleParameters) -> tuple[Point, ...]:
+class _CarbodyLength(Protocol):
+    """Anything that gives the carbody length ``Lc`` (m)."""
+
+    @property
+    def Lc(self) -> float: ...  # noqa: N802 - the paper's symbol
+
+
+def check_points(points, params: _CarbodyLength) -> tuple[Point, ...]:
     """Validate output points against the carbody: names unique, ``|x| <= Lc/2``.
+
+    One rule for every model of the coach: the vertical
+    :class:`~ayd_ss.model.vehicle.Vehicle` and the lateral
+    :class:`~ayd_ss.lateral.LateralVehicle` both call it.
 
     Parameters
     ----------
     points : sequence of Point
-    params : VehicleParameters
+    params : VehicleParameters or LateralParameters
+        Any parameter set with the carbody length ``Lc`` (m).
 
     Returns
     -------
@@ -105,6 +118,17 @@ def check_points(points, params: VehicleParameters) -> tuple[Point, ...]:
     ------
     ValueError
         Naming the point (``points[i]``), its value and what is allowed.
+
+    Examples
+    --------
+    >>> from ayd_ss.model.layout import Point, check_points
+    >>> from ayd_ss.lateral import LateralParameters
+    >>> [p.name for p in check_points([Point("seat", 12.0)], LateralParameters())]
+    ['seat']
+    >>> check_points([Point("end", 14.0)], LateralParameters())
+    Traceback (most recent call last):
+    ...
+    ValueError: points[0].x_m=14 m is not allowed: expected a position on the carbody, ...
     """
     if isinstance(points, (str, bytes, Point)) or not hasattr(points, "__iter__"):
         raise ValueError(f"points={points!r} is not allowed: expected a sequence of Point")
