@@ -363,7 +363,7 @@ def replace_damper(vehicle: LateralVehicle, law: NonlinearDamper) -> LateralVehi
     """The lateral vehicle with the small-amplitude tangent of ``law`` (its linear
     stability is the amplitude-0 end of the curve)."""
     return LateralVehicle(vehicle.params, law.equivalent(law.small_amplitude_damping),
-                          alpha_deg=vehicle.alpha_deg)
+                          alpha_deg=vehicle.alpha_deg, points=vehicle.points)
 
 
 
