@@ -465,10 +465,10 @@ def _lateral_lines(lateral: LateralParameters, params: VehicleParameters) -> lis
             raise ValueError(f"lateral.{key}={getattr(lateral, key)!r} is not allowed: it "
                              f"contradicts the vehicle's {key}={getattr(params, key)!r}; "
                              "expected one set of masses and one geometry")
+    # the packaged vehicle files hold this text (they are what this function writes)
     out = ["# The lateral model (ayd-ss stability, ayd-ss design; ayd_ss.lateral). Its masses",
-           "# and geometry mc, mb, ac, ab and Lc are those of [parameters], its output points",
-           "# the [[points]]; a different value here is refused.",
-           "# ayd_ss.lateral.LateralParameters gives the defaults' sources.",
+           "# and geometry mc, mb, ac and ab are those of [parameters]; a different value",
+           "# here is refused. ayd_ss.lateral.LateralParameters gives the defaults' sources.",
            "[lateral]"]
     for f in fields(LateralParameters):
         if f.name in SHARED_FIELDS:
