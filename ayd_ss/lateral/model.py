@@ -247,6 +247,13 @@ class LateralVehicle:
         object.__setattr__(self, "alpha_deg", alpha_deg)
         object.__setattr__(self, "points", points)
 
+    def __getstate__(self) -> dict:
+        # pickle (worker processes) without the cached builds: they hold read-only mappings
+        state = dict(self.__dict__)
+        state.pop("description", None)
+        state.pop("_base", None)
+        return state
+
     @property
     def alpha(self) -> float:
         """Mounting angle of the anti-yaw dampers, rad (read-only; from ``alpha_deg``)."""

@@ -50,13 +50,14 @@ _ORDINAL = {1: "first", 2: "second", 3: "third", 4: "fourth"}
 
 @dataclass(frozen=True)
 class Point:
-    """A user-defined output point on the carbody (vertical acceleration and displacement).
+    """A user-defined output point on the carbody (acceleration and displacement).
 
     Parameters
     ----------
     name : str
         Identifier-like (letters, digits, ``_``; not starting with a digit); the vehicle's
-        outputs are ``a_<name>`` and ``w_<name>``.
+        outputs are ``a_<name>`` and ``w_<name>`` (vertical), ``ay_<name>`` and
+        ``y_<name>`` (:class:`~ayd_ss.lateral.LateralVehicle`).
     x_m : float
         Position forward from the carbody centre (m), within ``[-Lc/2, Lc/2]`` (checked
         against the vehicle's parameters by :func:`check_points`).

@@ -98,6 +98,21 @@ def test_a_custom_point_at_ac_is_the_default_b1_exactly():
     assert np.array_equal(np.asarray(alone.C), sys_c[[1, 4]])
 
 
+def test_points_survive_replace_and_pickling():
+    import dataclasses
+    import pickle
+
+    from ayd_ss.dampers import Maxwell
+
+    veh = LateralVehicle(points=[Point("s", 3.0, "seat")])
+    sys = veh.system(speed_kmh=100.0)  # the cached builds are not pickled, but rebuilt
+    other = dataclasses.replace(veh, damper=Maxwell(2e7, 1e5))
+    assert other.points == veh.points and other.alpha_deg == veh.alpha_deg
+    back = pickle.loads(pickle.dumps(veh))
+    assert back.points == veh.points
+    assert np.array_equal(np.asarray(back.system(speed_kmh=100.0).C), np.asarray(sys.C))
+
+
 def test_default_points_follow_ac():
     veh = LateralVehicle(LateralParameters(ac=8.0))
     assert [(p.name, p.xi) for p in veh.description.points] == [
