@@ -35,13 +35,22 @@ def load(tree: str):
     try:
         pkg = importlib.import_module("ayd_ss")
         pkg.nmv(300.0)  # import everything the call needs
-        importlib.import_module("ayd_ss.comfort.grid")
+        grid_module(pkg)
     finally:
         sys.path.remove(tree)
     mods = {k: v for k, v in sys.modules.items() if k == "ayd_ss" or k.startswith("ayd_ss.")}
     for k in mods:
         del sys.modules[k]
     return pkg, mods
+
+
+def grid_module(pkg):
+    """The module of ``grid_variances`` (``ayd_ss.comfort.grid``; in 0.2,
+    ``ayd_ss.comfort.batched``)."""
+    try:
+        return importlib.import_module("ayd_ss.comfort.grid")
+    except ModuleNotFoundError:
+        return importlib.import_module("ayd_ss.comfort.batched")
 
 
 def main() -> None:
@@ -100,7 +109,7 @@ def main() -> None:
         for which in ((0, 1) if r % 2 == 0 else (1, 0)):
             pkg, mods = loaded[which]
             sys.modules.update(mods)
-            grid = importlib.import_module("ayd_ss.comfort.grid").grid_variances
+            grid = grid_module(pkg).grid_variances
             t0 = clock()
             grid(None, sp, k, c, a, weightings=("en12299", "sperling"))
             grid_times[which].append(clock() - t0)
