@@ -55,7 +55,6 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
@@ -66,6 +65,7 @@ from .._validation import NumericalAccuracyError, positive_int
 from ..dampers import Maxwell
 from ..options import DEFAULT_POLICY, get_options
 from ..weighting.filters import WEIGHTINGS
+from .caches import owned
 from .closed_form import (
     accuracy_verdict,
     closed_form_applies,
@@ -439,7 +439,7 @@ def nmv_many_result(
                                           vehicle=layout, track=track,
                                           weighting=weighting, jobs=jobs)
     if not ay.all():  # no dampers: one vehicle, batched over speeds
-        m = _no_damper_model(layout, weighting, get_options())
+        m = _no_damper_model(t, weighting, get_options())
         var[~ay] = m.variances_batch(v_ms[~ay], track)[0]
     rms = np.sqrt(var)
     values = from_rms(rms).reshape(shape + (len(t.points),))
@@ -447,6 +447,8 @@ def nmv_many_result(
                        index, weighting)
 
 
-@lru_cache(maxsize=8)
-def _no_damper_model(layout, weighting: str, policy) -> ComfortModel:
-    return ComfortModel(layout.model(None, 0.0), weighting=weighting, policy=policy)
+def _no_damper_model(family: PlantFamily, weighting: str, policy) -> ComfortModel:
+    """The family's vehicle without anti-yaw dampers, prepared for ``weighting`` under
+    ``policy``: kept by the family (per weighting and policy), so it goes with it."""
+    return owned(family, "_no_damper", (weighting, policy), lambda: ComfortModel(
+        family.layout.model(None, 0.0), weighting=weighting, policy=policy))

@@ -2,7 +2,10 @@
 
 Each cache holds immutable values (frozen dataclasses, read-only arrays), so it can never
 change a result; each pays for itself in sweeps, where the same parts recur thousands of
-times:
+times. Every key is a value (frozen parameters, names, bytes of arrays), never an object's
+identity, so equal inputs built anew find the same entry.
+
+Module-level caches (:data:`CACHES`), each shared by every object of equal value:
 
 =====================================================  =====================================
 cache                                                  what it saves
@@ -18,26 +21,44 @@ cache                                                  what it saves
 ``model.layout._fixed_parts`` (64)                     bending mode, coordinates and fixed
                                                        elements per parameter set
 ``model.assembly._frame`` (64)                         index maps and point rows
-``model.bending._bending_mode``                        the beam integrals per parameter set
+``model.bending._bending_mode`` (256)                  the beam integrals per parameter set
 ``model.assembly._cached_residualisation`` (512)       a law's reduction (fast states)
 ``dampers._base._cached_matrices`` (512)               a law's validated matrices
 ``dampers.passivity._cached_is_passive``               the exact passivity test per law
 ``dampers.passivity._field_names``                     dataclass field names per law class
-``comfort.template.maxwell_batch``, ``reduced_batch``  the batch templates of ``nmv_many``
+``comfort.template._interned`` (16)                    one layout object per layout value
+                                                       (parameters, carbody, points): the
+                                                       owner of its templates, shared by
+                                                       every equal vehicle
 ``comfort.kernel._correlation_terms`` (16)             index pairs and their grouping by
                                                        wheelset distance
-``comfort.batched._no_damper_model``                   the no-damper model per weighting
-``Vehicle.description``, ``Vehicle.matrices``          per vehicle (``cached_property``;
-                                                       they go with the vehicle)
+=====================================================  =====================================
+
+Caches owned by objects (they go with the object; :func:`clear_caches` empties the
+module-level ones, and with ``_interned`` the layouts it holds and what they own):
+
+=====================================================  =====================================
+owner: cache                                           what it saves
+=====================================================  =====================================
+layout (:func:`~ayd_ss.comfort.template.as_layout`):   the plant families of ``nmv_many``,
+``maxwell_batch``, ``reduced_batch``                   the grid and the gradients
+a callable layout: its ``DescribedLayout``             (kept on the callable, or on the
+                                                       object of a bound method) the layout
+                                                       that owns the callable's templates
+plant family: the no-damper model (8)                  ``nmv_many`` without anti-yaw dampers,
+                                                       per weighting and policy
+``Vehicle.description``, ``Vehicle.matrices``          per vehicle (``cached_property``)
 ``Element._dense_rows``                                an element's dense kinematic rows
                                                        (``model.assembly``), kept on an
-                                                       element with read-only rows only
+                                                       element with read-only rows only,
+                                                       with the frame's names and masses
 =====================================================  =====================================
 
 Sizes are ``lru_cache`` bounds (unbounded where none is given; ``_unit_poles`` has at most
-:data:`~ayd_ss.excitation.delays.MAX_ORDER` entries), except for the caches of speed
-batches, whose entries grow with the number of speeds: these are bounded in bytes
-(:func:`byte_bounded`).
+:data:`~ayd_ss.excitation.delays.MAX_ORDER` entries), except
+for the caches of speed batches, whose entries grow with the number of speeds: these are
+bounded in bytes (:func:`byte_bounded`). The owned stores are bounded by their owners
+(:func:`owned`): a layout has two templates, a family at most eight no-damper models.
 """
 
 from __future__ import annotations
@@ -49,7 +70,7 @@ from collections import OrderedDict
 
 import numpy as np
 
-__all__ = ["clear_caches", "CACHES", "byte_bounded"]
+__all__ = ["clear_caches", "CACHES", "byte_bounded", "owned"]
 
 
 def _nbytes(x) -> int:
@@ -123,6 +144,45 @@ def byte_bounded(max_bytes: int):
         return cached
     return wrap
 
+_OWNED_LOCK = threading.Lock()
+
+
+def owned(obj, name: str, key, build, maxsize: int = 8):
+    """``build()``, kept by ``obj`` itself under ``key`` (a hashable value): a cache that
+    goes with the object, not a module-level one.
+
+    The entries live in a small store in ``obj.__dict__[name]`` (written directly, so a
+    frozen dataclass can own one), at most ``maxsize`` of them (the oldest built is dropped
+    first). An object without a ``__dict__`` owns nothing: ``build()`` is then called
+    every time.
+
+    Examples
+    --------
+    >>> class Owner:
+    ...     pass
+    >>> o, calls = Owner(), []
+    >>> _ = owned(o, "_parts", ("en12299",), lambda: calls.append(1) or 42)
+    >>> owned(o, "_parts", ("en12299",), lambda: calls.append(1) or 43), len(calls)
+    (42, 1)
+    """
+    d = getattr(obj, "__dict__", None)
+    if not isinstance(d, dict):  # e.g. __slots__, a builtin, a class's mappingproxy
+        return build()
+    store = d.get(name)
+    if store is not None:
+        value = store.get(key, _MISSING)
+        if value is not _MISSING:
+            return value
+    value = build()
+    with _OWNED_LOCK:
+        store = d.setdefault(name, OrderedDict())
+        value = store.setdefault(key, value)  # a concurrent build: keep the first
+        store.move_to_end(key)
+        while len(store) > maxsize:
+            store.popitem(last=False)
+    return value
+
+
 CACHES = (
     ("ayd_ss.comfort.model", "_preset_spectrum"),
     ("ayd_ss.comfort.prepared", "weighting_modal"),
@@ -137,10 +197,8 @@ CACHES = (
     ("ayd_ss.dampers._base", "_cached_matrices"),
     ("ayd_ss.dampers.passivity", "_cached_is_passive"),
     ("ayd_ss.dampers.passivity", "_field_names"),
-    ("ayd_ss.comfort.template", "maxwell_batch"),
-    ("ayd_ss.comfort.template", "reduced_batch"),
+    ("ayd_ss.comfort.template", "_interned"),
     ("ayd_ss.comfort.kernel", "_correlation_terms"),
-    ("ayd_ss.comfort.batched", "_no_damper_model"),
     ("ayd_ss._threads", "_controller"),  # the BLAS thread controller (one per process)
 )
 """(module, function) of every module-level cache."""
@@ -149,6 +207,10 @@ CACHES = (
 def clear_caches() -> int:
     """Empty every module-level cache of :data:`CACHES` (e.g. to free memory after a
     large sweep); results are unchanged, the next calls rebuild what they need.
+
+    The layouts of ``_interned`` go with it, and with them the templates and no-damper
+    models they own; what other objects own (a vehicle's cached builds, a callable's
+    layout) goes with those objects.
 
     Returns
     -------

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import types
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
@@ -34,6 +35,7 @@ from ..model.bending import Carbody
 from ..model.elements import VehicleDescription
 from ..model.parameters import VehicleParameters
 from ..model.vehicle import Vehicle
+from .caches import owned
 
 __all__ = ["PlantFamily", "PlantStack", "plant_family", "maxwell_batch", "reduced_batch",
            "VehicleLayout",
@@ -291,6 +293,13 @@ def _ro(a):
 
 # -- vehicle layouts ------------------------------------------------------------------------
 
+def _without_templates(layout) -> dict:
+    # pickled (worker processes) without the templates it owns: rebuilt where needed
+    state = dict(layout.__dict__)
+    state.pop("_templates", None)
+    return state
+
+
 @dataclass(frozen=True)
 class VehicleLayout:
     """A vehicle of the paper's layout without its anti-yaw damper law (hashable by value).
@@ -299,7 +308,8 @@ class VehicleLayout:
     :class:`~ayd_ss.VehicleParameters`: the parameters, the carbody (rigid or 1 to 4
     bending modes) and the output points. The Vehicle's own damper and mounting angle are
     not part of it: every configuration of a batch puts its own Maxwell ``(k, c, alpha)``
-    in the four anti-yaw positions.
+    in the four anti-yaw positions. The layout :func:`as_layout` returns (one object per
+    value) owns its templates (:func:`maxwell_batch`, :func:`reduced_batch`).
     """
 
     params: VehicleParameters
@@ -307,6 +317,9 @@ class VehicleLayout:
     points: tuple | None = None
 
     mirror = True  # the front-rear mirror pairs of the layout apply (reduced_batch)
+
+    def __getstate__(self) -> dict:
+        return _without_templates(self)
 
     def model(self, law, alpha: float) -> Vehicle:
         """The vehicle with ``law`` in every anti-yaw position at ``alpha`` (rad)."""
@@ -328,13 +341,18 @@ class DescribedLayout:
     dampers") in every anti-yaw element, with kinematic rows of the form
     ``sin(alpha) U_e + cos(alpha) W_e`` and no wheelset entries, and leave every other
     element, coordinate, wheelset and point unchanged; the template builder checks all of
-    this against the assembly. Equal layouts have the same ``describe`` (so the template
-    of a callable is built once per callable, not once per call).
+    this against the assembly. Equal layouts have the same ``describe``. The layout owns
+    its templates, and :func:`as_layout` keeps it on the callable (on the object of a
+    bound method), so the templates of a callable are built once per callable, not once
+    per call, and go with it.
     """
 
     describe: Callable
 
     mirror = False
+
+    def __getstate__(self) -> dict:
+        return _without_templates(self)
 
     def description(self, law, alpha: float) -> VehicleDescription:
         d = self.describe(law, alpha)
@@ -347,6 +365,41 @@ class DescribedLayout:
 
     def matrices(self, law, alpha: float):
         return assemble(self.description(law, alpha))
+
+
+@lru_cache(maxsize=16)
+def _interned(layout: VehicleLayout) -> VehicleLayout:
+    """The one layout object of each layout value: it owns the templates, so every equal
+    vehicle (a sweep builds one per configuration, each with its own damper) shares them.
+    Keyed by value (frozen parameters, carbody and points)."""
+    return layout
+
+
+_OWN = "_ayd_ss_layout"
+"""The attribute of a callable in which it keeps its :class:`DescribedLayout`."""
+
+
+def _described(describe, layout: DescribedLayout | None = None) -> DescribedLayout:
+    """The :class:`DescribedLayout` of ``describe``, kept by the callable itself (a bound
+    method: by its object), so its templates are built once per callable and go with it.
+
+    A callable has no value to key a module-level cache by, only its identity; one that
+    cannot hold an attribute (``__slots__``, a builtin) owns nothing, and its layout (with
+    its templates) is rebuilt per call unless the same :class:`DescribedLayout` is passed.
+    """
+    owner, name = describe, _OWN
+    if isinstance(describe, types.MethodType):  # bound methods are made per access
+        owner, name = describe.__self__, f"{_OWN}_{describe.__func__.__name__}"
+    d = getattr(owner, "__dict__", None)
+    if not isinstance(d, dict):
+        return layout if layout is not None else DescribedLayout(describe)
+    mine = d.get(name)
+    # the stored layout must be this callable's (functools.wraps copies attributes)
+    if isinstance(mine, DescribedLayout) and mine.describe == describe:
+        return mine
+    mine = layout if layout is not None else DescribedLayout(describe)
+    d[name] = mine
+    return mine
 
 
 def as_layout(vehicle=None) -> VehicleLayout | DescribedLayout:
@@ -377,16 +430,18 @@ def as_layout(vehicle=None) -> VehicleLayout | DescribedLayout:
     >>> as_layout(load_vehicle("manchester")).carbody.bending_modes
     0
     """
-    if isinstance(vehicle, (VehicleLayout, DescribedLayout)):
-        return vehicle
+    if isinstance(vehicle, VehicleLayout):
+        return _interned(vehicle)
+    if isinstance(vehicle, DescribedLayout):
+        return _described(vehicle.describe, vehicle)
     if vehicle is None:
-        return VehicleLayout(VehicleParameters(), Carbody())
+        return _interned(VehicleLayout(VehicleParameters(), Carbody()))
     if isinstance(vehicle, VehicleParameters):
-        return VehicleLayout(vehicle, Carbody())
+        return _interned(VehicleLayout(vehicle, Carbody()))
     if isinstance(vehicle, Vehicle):
-        return VehicleLayout(vehicle.params, vehicle.carbody, vehicle.points)
+        return _interned(VehicleLayout(vehicle.params, vehicle.carbody, vehicle.points))
     if callable(vehicle) and not isinstance(vehicle, type):
-        return DescribedLayout(vehicle)
+        return _described(vehicle)
     raise ValueError(f"vehicle={vehicle!r} is not allowed: expected None, a Vehicle, a "
                      "VehicleParameters or a callable describe(law, alpha) -> "
                      "VehicleDescription")
@@ -427,7 +482,6 @@ SELF_CHECK = (2.0e7, 3.0e5, 0.3)
 layout's own assembly before returning it (to 1e-12 relative)."""
 
 
-@lru_cache(maxsize=16)
 def maxwell_batch(vehicle=None) -> PlantFamily:
     """The batch template of a vehicle with Maxwell anti-yaw dampers.
 
@@ -467,9 +521,11 @@ def maxwell_batch(vehicle=None) -> PlantFamily:
     >>> maxwell_batch(load_vehicle("manchester")).n  # rigid carbody: 6 coordinates
     16
     """
-    layout = as_layout(vehicle)
-    if layout is not vehicle:  # one cached template per layout value
-        return maxwell_batch(layout)
+    layout = as_layout(vehicle)  # the layout owns its templates
+    return owned(layout, "_templates", "maxwell", lambda: _maxwell_batch(layout))
+
+
+def _maxwell_batch(layout) -> PlantFamily:
     base_desc = layout.description(None, 0.0)
     base = assemble(base_desc)
     names = base_desc.coordinate_names
@@ -560,7 +616,6 @@ def _clean(x, scale):
     return x
 
 
-@lru_cache(maxsize=16)
 def reduced_batch(vehicle=None) -> PlantFamily:
     """The template in mirror coordinates, split into independent blocks (the fast path).
 
@@ -583,9 +638,11 @@ def reduced_batch(vehicle=None) -> PlantFamily:
     PlantFamily
         With :attr:`~PlantFamily.transform` and :attr:`~PlantFamily.blocks` set.
     """
-    layout = as_layout(vehicle)
-    if layout is not vehicle:
-        return reduced_batch(layout)
+    layout = as_layout(vehicle)  # the layout owns its templates
+    return owned(layout, "_templates", "reduced", lambda: _reduced_batch(layout))
+
+
+def _reduced_batch(layout) -> PlantFamily:
     t = maxwell_batch(layout)
     nq = t.nq
     names = list(t.coordinates)

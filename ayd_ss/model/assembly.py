@@ -115,6 +115,7 @@ class _Frame(NamedTuple):
     outputs: tuple[str, ...]
     minv_list: tuple[float, ...]  # 1 / mass, as floats
     kmax: float  # max(1, |own stiffness|): the scale of a negligible stiffness
+    rows_key: tuple  # what an element's dense rows depend on: names and masses, by value
 
 
 @lru_cache(maxsize=64)
@@ -140,7 +141,8 @@ def _frame(coordinates, wheelsets, points) -> _Frame:
         minv, body, P, tuple(names) + tuple(f"{c}_dot" for c in names),
         tuple(f"z_{w}" for w in wheelsets) + tuple(f"zdot_{w}" for w in wheelsets),
         tuple(f"a_{p.name}" for p in points) + tuple(f"w_{p.name}" for p in points),
-        tuple(minv[:, 0].tolist()), max([abs(c.stiffness) for c in coordinates] + [1.0]))
+        tuple(minv[:, 0].tolist()), max([abs(c.stiffness) for c in coordinates] + [1.0]),
+        (tuple(names), tuple(wheelsets), tuple(minv[:, 0].tolist())))
 
 
 def _frame_of(desc: VehicleDescription) -> _Frame:
@@ -153,11 +155,13 @@ def _element_row(e, fr: _Frame) -> tuple:
     coordinates and wheelsets, and the row sums that decide its law's scaling.
 
     Kept on an element whose rows are read-only mappings (the layout's primary and
-    secondary elements, which every vehicle of a sweep shares), per frame; a plain dict
-    may change, so it is read every time.
+    secondary elements, which every vehicle of a sweep shares), with the frame's
+    :attr:`~_Frame.rows_key` they were made for (compared by value: an equal frame built
+    anew, e.g. after :func:`~ayd_ss.clear_caches`, finds them); a plain dict may change,
+    so it is read every time.
     """
     hit = e.__dict__.get("_dense_rows")
-    if hit is not None and hit[0] is fr:
+    if hit is not None and (hit[0] is fr.rows_key or hit[0] == fr.rows_key):
         return hit[1]
     cidx, widx, minv = fr.cidx, fr.widx, fr.minv_list
     g = [0.0] * len(cidx)
@@ -173,7 +177,7 @@ def _element_row(e, fr: _Frame) -> tuple:
     row = (g, ev, gsum, gm)
     if type(e.G) is MappingProxyType and type(e.E) is MappingProxyType:
         row = (tuple(g), tuple(ev), gsum, gm)  # shared by every caller: immutable
-        object.__setattr__(e, "_dense_rows", (fr, row))  # frozen dataclass: a cache slot
+        object.__setattr__(e, "_dense_rows", (fr.rows_key, row))  # frozen: a cache slot
     return row
 
 
@@ -206,12 +210,14 @@ def _rows(desc: VehicleDescription, frame: _Frame | None = None):
             scale = max(scale, abs(float(m.D[0, 0])))
     floor = _FLOOR * scale
     laws: dict[int, tuple] = {}  # per law: (its matrices in the vehicle, coupling or None)
+    key = fr.rows_key
     scaled: dict[tuple, LawMatrices] = {}
     rate = math.inf
     out = []
     for e in elements:
         hit = e.__dict__.get("_dense_rows")
-        g, ev, gsum, gm = hit[1] if hit is not None and hit[0] is fr else _element_row(e, fr)
+        g, ev, gsum, gm = (hit[1] if hit is not None and (hit[0] is key or hit[0] == key)
+                           else _element_row(e, fr))
         entry = laws.get(id(e.law))
         if entry is None:
             law = mats[id(e.law)]
