@@ -23,6 +23,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import types
+from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
@@ -296,7 +297,7 @@ def _ro(a):
 def _without_templates(layout) -> dict:
     # pickled (worker processes) without the templates it owns: rebuilt where needed
     state = dict(layout.__dict__)
-    state.pop("_templates", None)
+    state.pop(_TEMPLATES, None)
     return state
 
 
@@ -372,8 +373,16 @@ def _interned(layout: VehicleLayout) -> VehicleLayout:
     """The one layout object of each layout value: it owns the templates, so every equal
     vehicle (a sweep builds one per configuration, each with its own damper) shares them.
     Keyed by value (frozen parameters, carbody and points)."""
+    return _owner(layout)
+
+
+def _owner(layout):
+    # the store of its templates marks a layout that owns them (see as_layout)
+    layout.__dict__.setdefault(_TEMPLATES, OrderedDict())
     return layout
 
+
+_TEMPLATES = "_templates"
 
 _OWN = "_ayd_ss_layout"
 """The attribute of a callable in which it keeps its :class:`DescribedLayout`."""
@@ -392,12 +401,12 @@ def _described(describe, layout: DescribedLayout | None = None) -> DescribedLayo
         owner, name = describe.__self__, f"{_OWN}_{describe.__func__.__name__}"
     d = getattr(owner, "__dict__", None)
     if not isinstance(d, dict):
-        return layout if layout is not None else DescribedLayout(describe)
+        return _owner(layout if layout is not None else DescribedLayout(describe))
     mine = d.get(name)
     # the stored layout must be this callable's (functools.wraps copies attributes)
     if isinstance(mine, DescribedLayout) and mine.describe == describe:
         return mine
-    mine = layout if layout is not None else DescribedLayout(describe)
+    mine = _owner(layout if layout is not None else DescribedLayout(describe))
     d[name] = mine
     return mine
 
@@ -430,9 +439,11 @@ def as_layout(vehicle=None) -> VehicleLayout | DescribedLayout:
     >>> as_layout(load_vehicle("manchester")).carbody.bending_modes
     0
     """
-    if isinstance(vehicle, VehicleLayout):
-        return _interned(vehicle)
-    if isinstance(vehicle, DescribedLayout):
+    if isinstance(vehicle, (VehicleLayout, DescribedLayout)):
+        if _TEMPLATES in vehicle.__dict__:  # already the owner of its templates
+            return vehicle
+        if isinstance(vehicle, VehicleLayout):
+            return _interned(vehicle)
         return _described(vehicle.describe, vehicle)
     if vehicle is None:
         return _interned(VehicleLayout(VehicleParameters(), Carbody()))
@@ -522,7 +533,7 @@ def maxwell_batch(vehicle=None) -> PlantFamily:
     16
     """
     layout = as_layout(vehicle)  # the layout owns its templates
-    return owned(layout, "_templates", "maxwell", lambda: _maxwell_batch(layout))
+    return owned(layout, _TEMPLATES, "maxwell", lambda: _maxwell_batch(layout))
 
 
 def _maxwell_batch(layout) -> PlantFamily:
@@ -639,7 +650,7 @@ def reduced_batch(vehicle=None) -> PlantFamily:
         With :attr:`~PlantFamily.transform` and :attr:`~PlantFamily.blocks` set.
     """
     layout = as_layout(vehicle)  # the layout owns its templates
-    return owned(layout, "_templates", "reduced", lambda: _reduced_batch(layout))
+    return owned(layout, _TEMPLATES, "reduced", lambda: _reduced_batch(layout))
 
 
 def _reduced_batch(layout) -> PlantFamily:
