@@ -252,6 +252,14 @@ def _stable(m: LawMatrices, what: str) -> LawMatrices:
     return m
 
 
+def value_keyed(law) -> bool:
+    """Whether ``law`` may key a cache: its own class defines its equality (as a dataclass
+    of its parameters does). A subclass that inherits the equality of another class
+    compares by that class's fields only, so laws of other parameters would share an
+    entry; it is validated every time instead."""
+    return "__eq__" in type(law).__dict__
+
+
 @lru_cache(maxsize=512)
 def _cached_matrices(law: DamperModel) -> LawMatrices:
     return _checked_matrices(law.matrices(), "damper")
@@ -292,7 +300,8 @@ def law_matrices(law: DamperModel | ct.StateSpace, *, what: str = "damper") -> L
     """
     if isinstance(law, DamperModel):
         try:
-            return _cached_matrices(law)
+            if value_keyed(law):
+                return _cached_matrices(law)
         except TypeError:  # not hashable (a user subclass that is not frozen): uncached
             pass
         except ValueError:

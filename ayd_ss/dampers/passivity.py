@@ -42,7 +42,7 @@ import scipy.optimize
 
 from .._lazy import control as ct
 from .._validation import one_of
-from ._base import DamperModel, law_matrices
+from ._base import DamperModel, law_matrices, value_keyed
 
 __all__ = ["is_passive", "check_passivity", "PassivityCheck", "PassivityWarning",
            "warn_if_not_passive"]
@@ -262,7 +262,7 @@ def _cached_is_passive(law: DamperModel) -> bool:
 
 
 def _is_passive(law) -> bool:
-    if isinstance(law, DamperModel):
+    if isinstance(law, DamperModel) and value_keyed(law):
         try:
             hash(law)
         except TypeError:

@@ -40,7 +40,13 @@ from typing import NamedTuple
 import numpy as np
 
 from .._lazy import control as ct
-from ..dampers._base import DamperModel, LawMatrices, _cached_matrices, law_matrices
+from ..dampers._base import (
+    DamperModel,
+    LawMatrices,
+    _cached_matrices,
+    law_matrices,
+    value_keyed,
+)
 from ..dampers.reduction import FAST_RATE, Residualisation, StiffLawError, residualise
 from .elements import VehicleDescription
 
@@ -77,7 +83,7 @@ def _vehicle_law(law, m: LawMatrices, what: str, floor: float) -> tuple[LawMatri
     if _no_fast_states(m):  # the common case, decided without the cache or a copy
         return m, math.inf
     red = None
-    if isinstance(law, DamperModel):
+    if isinstance(law, DamperModel) and value_keyed(law):
         try:
             red = _cached_residualisation(law, floor)
         except TypeError:  # unhashable user model
@@ -185,7 +191,7 @@ def _law_matrices_of(e) -> LawMatrices:
     """:func:`~ayd_ss.dampers._base.law_matrices` of an element's law, its name formatted
     into the message only when there is one (a hashable library law is a cache hit)."""
     law = e.law
-    if isinstance(law, DamperModel):
+    if isinstance(law, DamperModel) and value_keyed(law):
         try:
             return _cached_matrices(law)
         except (TypeError, ValueError):

@@ -11,15 +11,20 @@ import dataclasses
 import functools
 import gc
 import math
+import warnings
 import weakref
 
 import numpy as np
+import pytest
 
 import ayd_ss
 from ayd_ss import Maxwell, Vehicle, nmv_many
 from ayd_ss.comfort import template
 from ayd_ss.comfort.batched import as_layout, maxwell_batch, reduced_batch
 from ayd_ss.comfort.caches import owned
+from ayd_ss.dampers import DamperModel
+from ayd_ss.dampers._base import LawMatrices, law_matrices
+from ayd_ss.dampers.passivity import PassivityWarning, warn_if_not_passive
 from ayd_ss.model import assembly
 from ayd_ss.model.parameters import VehicleParameters
 from tests.comfort.test_batched_vehicles import three_bogies
@@ -183,3 +188,38 @@ def test_owned_keeps_the_first_entries_up_to_its_bound():
     assert owned(o, "_s", 4, lambda: -1, maxsize=3) == 40  # a hit: not rebuilt
     slotted = object()
     assert owned(slotted, "_s", 0, lambda: 7) == 7  # nothing to own it: built each time
+
+
+class _Spring(DamperModel):
+    """A law whose class inherits DamperModel's equality (no fields: all instances compare
+    equal) and keeps its stiffness outside the dataclass fields."""
+
+    def __init__(self, k):
+        object.__setattr__(self, "k", k)
+
+    def matrices(self):
+        return LawMatrices(np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((1, 0)),
+                           np.array([[self.k, 0.0]]), ())
+
+    def dynamic_stiffness(self, omega):
+        return self.k + 0.0 * np.asarray(omega)
+
+
+def test_laws_equal_only_by_an_inherited_equality_do_not_share_cache_entries():
+    assert _Spring(1e6) == _Spring(2e6)  # what a cache keyed by the law would see
+    assert law_matrices(_Spring(1e6)).D[0, 0] == 1e6
+    assert law_matrices(_Spring(2e6)).D[0, 0] == 2e6
+    # in the vehicle: the anti-yaw spring's force on the carbody scales with its k
+    soft, stiff = (Vehicle(damper=_Spring(k), alpha_deg=0.0).matrices.A for k in (1e6, 2e6))
+    base = Vehicle(damper=None, alpha_deg=0.0).matrices.A
+    d = soft - base
+    assert np.abs(d).max() > 1.0  # the spring is there
+    assert np.abs((stiff - base) - 2.0 * d).max() <= 1e-9 * np.abs(d).max()
+
+
+def test_passivity_of_laws_equal_only_by_an_inherited_equality_is_tested_each():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        warn_if_not_passive(_Spring(1e6))
+    with pytest.warns(PassivityWarning):
+        warn_if_not_passive(_Spring(-1e6))  # negative static stiffness
