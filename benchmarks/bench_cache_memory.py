@@ -12,7 +12,7 @@ Run from the repository root (about 1 minute)::
 2. ``nmv_many`` (200 configurations, one speed each) on ``--vehicles`` distinct vehicles
    (each another carbody mass), then on as many distinct callable layouts (a new closure
    each, dropped after its call): how many templates stay alive (weak references), how
-   many layouts the value-keyed ``comfort.template._interned`` holds (bound: its
+   many layouts the value-keyed ``comfort.layouts._interned`` holds (bound: its
    ``maxsize``), and the traced memory.
 
 Figures are printed, not asserted; the byte and count bounds are what to compare them to.
@@ -30,7 +30,7 @@ import numpy as np
 
 import ayd_ss
 from ayd_ss import Vehicle, nmv_many
-from ayd_ss.comfort import template
+from ayd_ss.comfort import layouts, template
 from ayd_ss.comfort.methods import exact
 from ayd_ss.comfort.model import ComfortModel
 from ayd_ss.model.parameters import VehicleParameters
@@ -71,7 +71,7 @@ def _family_mb(fam) -> float:
 def vehicles(n: int) -> None:
     rng = np.random.default_rng(1)
     k, c = 10 ** rng.uniform(6, 8, 200), 10 ** rng.uniform(4, math.log10(5e6), 200)
-    maxsize = template._interned.cache_info().maxsize
+    maxsize = layouts._interned.cache_info().maxsize
     print(f"\n2. nmv_many (200 configurations) on {n} distinct vehicles, then {n} distinct "
           f"callable layouts (layouts kept by value: at most {maxsize})")
     print(f"{'vehicles':>9}{'templates alive':>17}{'layouts held':>14}{'traced MB':>11}")
@@ -86,7 +86,7 @@ def vehicles(n: int) -> None:
         if (i + 1) % 10 == 0 or i + 1 == n:
             gc.collect()
             alive = sum(r() is not None for r in refs)
-            print(f"{i + 1:>9}{alive:>17}{template._interned.cache_info().currsize:>14}"
+            print(f"{i + 1:>9}{alive:>17}{layouts._interned.cache_info().currsize:>14}"
                   f"{_traced()[0]:>11.1f}")
     fam = template.reduced_batch(Vehicle(VehicleParameters(mc=30e3 + 100.0 * (n - 1))))
     print(f"   one layout's templates: {_family_mb(template.maxwell_batch(fam.layout)):.3f} + "
@@ -106,7 +106,7 @@ def vehicles(n: int) -> None:
         if (i + 1) % 10 == 0 or i + 1 == n:
             gc.collect()
             alive = sum(r() is not None for r in refs)
-            print(f"{i + 1:>9}{alive:>17}{template._interned.cache_info().currsize:>14}"
+            print(f"{i + 1:>9}{alive:>17}{layouts._interned.cache_info().currsize:>14}"
                   f"{_traced()[0]:>11.1f}")
 
 

@@ -26,7 +26,7 @@ cache                                                  what it saves
 ``dampers._base._cached_matrices`` (512)               a law's validated matrices
 ``dampers.passivity._cached_is_passive``               the exact passivity test per law
 ``dampers.passivity._field_names``                     dataclass field names per law class
-``comfort.template._interned`` (16)                    one layout object per layout value
+``comfort.layouts._interned`` (16)                     one layout object per layout value
                                                        (parameters, carbody, points): the
                                                        owner of its templates, shared by
                                                        every equal vehicle
@@ -40,7 +40,7 @@ module-level ones, and with ``_interned`` the layouts it holds and what they own
 =====================================================  =====================================
 owner: cache                                           what it saves
 =====================================================  =====================================
-layout (:func:`~ayd_ss.comfort.template.as_layout`):   the plant families of ``nmv_many``,
+layout (:func:`~ayd_ss.comfort.batched.as_layout`):    the plant families of ``nmv_many``,
 ``maxwell_batch``, ``reduced_batch``                   the grid and the gradients
 a callable layout: its ``DescribedLayout``             (kept on the callable, or on the
                                                        object of a bound method) the layout
@@ -197,7 +197,7 @@ CACHES = (
     ("ayd_ss.dampers._base", "_cached_matrices"),
     ("ayd_ss.dampers.passivity", "_cached_is_passive"),
     ("ayd_ss.dampers.passivity", "_field_names"),
-    ("ayd_ss.comfort.template", "_interned"),
+    ("ayd_ss.comfort.layouts", "_interned"),
     ("ayd_ss.comfort.kernel", "_correlation_terms"),
     ("ayd_ss._threads", "_controller"),  # the BLAS thread controller (one per process)
 )

@@ -19,7 +19,7 @@ import pytest
 
 import ayd_ss
 from ayd_ss import Maxwell, Vehicle, nmv_many
-from ayd_ss.comfort import template
+from ayd_ss.comfort import layouts, template
 from ayd_ss.comfort.batched import as_layout, maxwell_batch, reduced_batch
 from ayd_ss.comfort.caches import owned
 from ayd_ss.dampers import DamperModel
@@ -159,7 +159,7 @@ def test_clear_caches_drops_the_layouts_and_what_they_own():
     before = nmv_many(180.0, 2e7, 4e5, vehicle=v)
     fam = weakref.ref(maxwell_batch(v))
     ayd_ss.clear_caches()
-    assert template._interned.cache_info().currsize == 0
+    assert layouts._interned.cache_info().currsize == 0
     assert _gone(fam)  # nothing else held the family
     np.testing.assert_array_equal(nmv_many(180.0, 2e7, 4e5, vehicle=v), before)
 
@@ -173,7 +173,7 @@ def test_many_distinct_vehicles_hold_a_bounded_number_of_templates():
         refs.append(weakref.ref(maxwell_batch(v)))
     gc.collect()
     alive = sum(r() is not None for r in refs)
-    assert alive == template._interned.cache_info().maxsize == 16
+    assert alive == layouts._interned.cache_info().maxsize == 16
     assert all(r() is not None for r in refs[-16:])  # the least recently used went first
 
 
@@ -223,3 +223,14 @@ def test_passivity_of_laws_equal_only_by_an_inherited_equality_is_tested_each():
         warn_if_not_passive(_Spring(1e6))
     with pytest.warns(PassivityWarning):
         warn_if_not_passive(_Spring(-1e6))  # negative static stiffness
+
+
+def test_a_layout_is_pickled_without_the_templates_it_owns():
+    import pickle
+
+    lay = as_layout(Vehicle(VehicleParameters(mc=34.5e3)))
+    fam = maxwell_batch(lay)
+    assert layouts.TEMPLATES in lay.__dict__
+    back = pickle.loads(pickle.dumps(lay))
+    assert back == lay and layouts.TEMPLATES not in back.__dict__
+    np.testing.assert_array_equal(maxwell_batch(back).A0, fam.A0)
