@@ -68,6 +68,15 @@ def _family_mb(fam) -> float:
                if isinstance(getattr(fam, f.name), np.ndarray)) / MB
 
 
+def _row(i: int, n: int, refs) -> None:
+    """Every 10th step: templates alive, layouts held by value, traced memory."""
+    if i % 10 == 0 or i == n:
+        gc.collect()
+        alive = sum(r() is not None for r in refs)
+        print(f"{i:>9}{alive:>17}{layouts._interned.cache_info().currsize:>14}"
+              f"{_traced()[0]:>11.1f}")
+
+
 def vehicles(n: int) -> None:
     rng = np.random.default_rng(1)
     k, c = 10 ** rng.uniform(6, 8, 200), 10 ** rng.uniform(4, math.log10(5e6), 200)
@@ -83,11 +92,7 @@ def vehicles(n: int) -> None:
         refs.append(weakref.ref(template.maxwell_batch(v)))
         refs.append(weakref.ref(template.reduced_batch(v)))
         del v
-        if (i + 1) % 10 == 0 or i + 1 == n:
-            gc.collect()
-            alive = sum(r() is not None for r in refs)
-            print(f"{i + 1:>9}{alive:>17}{layouts._interned.cache_info().currsize:>14}"
-                  f"{_traced()[0]:>11.1f}")
+        _row(i + 1, n, refs)
     fam = template.reduced_batch(Vehicle(VehicleParameters(mc=30e3 + 100.0 * (n - 1))))
     print(f"   one layout's templates: {_family_mb(template.maxwell_batch(fam.layout)):.3f} + "
           f"{_family_mb(fam):.3f} MB of arrays")
@@ -103,11 +108,7 @@ def vehicles(n: int) -> None:
         nmv_many(200.0, k[:20], c[:20], vehicle=describe)
         refs.append(weakref.ref(template.maxwell_batch(describe)))
         del describe
-        if (i + 1) % 10 == 0 or i + 1 == n:
-            gc.collect()
-            alive = sum(r() is not None for r in refs)
-            print(f"{i + 1:>9}{alive:>17}{layouts._interned.cache_info().currsize:>14}"
-                  f"{_traced()[0]:>11.1f}")
+        _row(i + 1, n, refs)
 
 
 def main() -> None:
