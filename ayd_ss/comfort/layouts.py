@@ -161,6 +161,8 @@ def as_layout(vehicle=None) -> VehicleLayout | DescribedLayout:
     Returns
     -------
     VehicleLayout or DescribedLayout
+        The layout that owns the templates built from it: the one object of its value (a
+        VehicleLayout), or the one the callable keeps (a DescribedLayout).
 
     Raises
     ------

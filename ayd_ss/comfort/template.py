@@ -327,7 +327,8 @@ def maxwell_batch(vehicle=None) -> PlantFamily:
     Every array is read from the layout's descriptions and assembly
     (:func:`~ayd_ss.model.assembly.assemble`): the vehicle without anti-yaw dampers, and
     the damper rows at ``alpha = 0`` and ``pi/2``. Before it is returned, the template is
-    compared with the assembly at :data:`SELF_CHECK`, so it cannot drift from it.
+    compared with the assembly at :data:`SELF_CHECK`, so it cannot drift from it. It is
+    built once per layout and kept by the layout (:func:`as_layout`).
 
     Parameters
     ----------
