@@ -22,18 +22,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
 from ..dampers import Maxwell
 from ..model.assembly import assemble
-from ..model.bending import Carbody
-from ..model.elements import VehicleDescription
 from ..model.parameters import VehicleParameters
-from ..model.vehicle import Vehicle
+from .caches import owned
+from .layouts import TEMPLATES, DescribedLayout, VehicleLayout, as_layout
 
 __all__ = ["PlantFamily", "PlantStack", "plant_family", "maxwell_batch", "reduced_batch",
            "VehicleLayout",
@@ -289,109 +286,6 @@ def _ro(a):
     return a
 
 
-# -- vehicle layouts ------------------------------------------------------------------------
-
-@dataclass(frozen=True)
-class VehicleLayout:
-    """A vehicle of the paper's layout without its anti-yaw damper law (hashable by value).
-
-    What :func:`as_layout` makes of a :class:`~ayd_ss.Vehicle` or a
-    :class:`~ayd_ss.VehicleParameters`: the parameters, the carbody (rigid or 1 to 4
-    bending modes) and the output points. The Vehicle's own damper and mounting angle are
-    not part of it: every configuration of a batch puts its own Maxwell ``(k, c, alpha)``
-    in the four anti-yaw positions.
-    """
-
-    params: VehicleParameters
-    carbody: Carbody
-    points: tuple | None = None
-
-    mirror = True  # the front-rear mirror pairs of the layout apply (reduced_batch)
-
-    def model(self, law, alpha: float) -> Vehicle:
-        """The vehicle with ``law`` in every anti-yaw position at ``alpha`` (rad)."""
-        return Vehicle(self.params, law, alpha_deg=math.degrees(alpha), carbody=self.carbody,
-                       points=self.points)
-
-    def description(self, law, alpha: float) -> VehicleDescription:
-        return self.model(law, alpha).description
-
-    def matrices(self, law, alpha: float):
-        return self.model(law, alpha).matrices
-
-
-@dataclass(frozen=True)
-class DescribedLayout:
-    """Any vehicle given as ``describe(law, alpha) -> VehicleDescription``.
-
-    ``describe`` must place ``law`` (the object passed, possibly ``None`` for "no anti-yaw
-    dampers") in every anti-yaw element, with kinematic rows of the form
-    ``sin(alpha) U_e + cos(alpha) W_e`` and no wheelset entries, and leave every other
-    element, coordinate, wheelset and point unchanged; the template builder checks all of
-    this against the assembly. Equal layouts have the same ``describe`` (so the template
-    of a callable is built once per callable, not once per call).
-    """
-
-    describe: Callable
-
-    mirror = False
-
-    def description(self, law, alpha: float) -> VehicleDescription:
-        d = self.describe(law, alpha)
-        if not isinstance(d, VehicleDescription):
-            raise ValueError(f"vehicle={self.describe!r} returned {d!r}: expected a "
-                             "VehicleDescription from describe(law, alpha)")
-        return d
-
-    model = description
-
-    def matrices(self, law, alpha: float):
-        return assemble(self.description(law, alpha))
-
-
-def as_layout(vehicle=None) -> VehicleLayout | DescribedLayout:
-    """The layout of a ``vehicle`` argument of the batched functions.
-
-    Parameters
-    ----------
-    vehicle : None, VehicleParameters, Vehicle, layout or callable
-        ``None``: the reference vehicle (Table 2). A VehicleParameters: the reference
-        layout with these parameters. A :class:`~ayd_ss.Vehicle` (e.g.
-        ``ayd_ss.load_vehicle("manchester")``): its parameters, carbody and points; its
-        own damper and angle are replaced by each configuration's Maxwell ``(k, c,
-        alpha)``. A callable ``describe(law, alpha) -> VehicleDescription``: any other
-        layout (e.g. three bogies), see :class:`DescribedLayout`.
-
-    Returns
-    -------
-    VehicleLayout or DescribedLayout
-
-    Raises
-    ------
-    ValueError
-        For anything else.
-
-    Examples
-    --------
-    >>> from ayd_ss import load_vehicle
-    >>> as_layout(load_vehicle("manchester")).carbody.bending_modes
-    0
-    """
-    if isinstance(vehicle, (VehicleLayout, DescribedLayout)):
-        return vehicle
-    if vehicle is None:
-        return VehicleLayout(VehicleParameters(), Carbody())
-    if isinstance(vehicle, VehicleParameters):
-        return VehicleLayout(vehicle, Carbody())
-    if isinstance(vehicle, Vehicle):
-        return VehicleLayout(vehicle.params, vehicle.carbody, vehicle.points)
-    if callable(vehicle) and not isinstance(vehicle, type):
-        return DescribedLayout(vehicle)
-    raise ValueError(f"vehicle={vehicle!r} is not allowed: expected None, a Vehicle, a "
-                     "VehicleParameters or a callable describe(law, alpha) -> "
-                     "VehicleDescription")
-
-
 def _rows(desc, names, law):
     """Kinematic rows of the elements of ``desc`` whose law is ``law``, over ``names``."""
     idx = {c: i for i, c in enumerate(names)}
@@ -427,14 +321,14 @@ SELF_CHECK = (2.0e7, 3.0e5, 0.3)
 layout's own assembly before returning it (to 1e-12 relative)."""
 
 
-@lru_cache(maxsize=16)
 def maxwell_batch(vehicle=None) -> PlantFamily:
     """The batch template of a vehicle with Maxwell anti-yaw dampers.
 
     Every array is read from the layout's descriptions and assembly
     (:func:`~ayd_ss.model.assembly.assemble`): the vehicle without anti-yaw dampers, and
     the damper rows at ``alpha = 0`` and ``pi/2``. Before it is returned, the template is
-    compared with the assembly at :data:`SELF_CHECK`, so it cannot drift from it.
+    compared with the assembly at :data:`SELF_CHECK`, so it cannot drift from it. It is
+    built once per layout and kept by the layout (:func:`as_layout`).
 
     Parameters
     ----------
@@ -467,9 +361,11 @@ def maxwell_batch(vehicle=None) -> PlantFamily:
     >>> maxwell_batch(load_vehicle("manchester")).n  # rigid carbody: 6 coordinates
     16
     """
-    layout = as_layout(vehicle)
-    if layout is not vehicle:  # one cached template per layout value
-        return maxwell_batch(layout)
+    layout = as_layout(vehicle)  # the layout owns its templates
+    return owned(layout, TEMPLATES, "maxwell", lambda: _maxwell_batch(layout))
+
+
+def _maxwell_batch(layout) -> PlantFamily:
     base_desc = layout.description(None, 0.0)
     base = assemble(base_desc)
     names = base_desc.coordinate_names
@@ -560,7 +456,6 @@ def _clean(x, scale):
     return x
 
 
-@lru_cache(maxsize=16)
 def reduced_batch(vehicle=None) -> PlantFamily:
     """The template in mirror coordinates, split into independent blocks (the fast path).
 
@@ -583,9 +478,11 @@ def reduced_batch(vehicle=None) -> PlantFamily:
     PlantFamily
         With :attr:`~PlantFamily.transform` and :attr:`~PlantFamily.blocks` set.
     """
-    layout = as_layout(vehicle)
-    if layout is not vehicle:
-        return reduced_batch(layout)
+    layout = as_layout(vehicle)  # the layout owns its templates
+    return owned(layout, TEMPLATES, "reduced", lambda: _reduced_batch(layout))
+
+
+def _reduced_batch(layout) -> PlantFamily:
     t = maxwell_batch(layout)
     nq = t.nq
     names = list(t.coordinates)
