@@ -365,8 +365,7 @@ class ComfortModel:
         return _track_response(self.prepared, omega, taus)
 
     def _point(self, speed, track, name: str, *, kmh: bool = False, one: bool = True):
-        """The one conversion of a method's speed (km/h or m/s; one or a sequence) and
-        track, or the :class:`OperatingPoint` given instead (of the model's weighting)."""
+        """The one conversion of a method's speed and track, or the point given instead."""
         if not isinstance(speed, OperatingPoint):
             convert = OperatingPoint.from_kmh if kmh else OperatingPoint.from_ms
             return convert(speed, "low" if track is None else track, self.weighting,
@@ -465,7 +464,8 @@ class ComfortModel:
         (ndarray, ndarray)
             Weighted and unweighted variances, each ``(len(point), npoints)``.
         """
-        entry = METHODS[one_of("method", method, METHODS)]
+        entry = METHODS.get(method) if type(method) is str else None
+        entry = entry or METHODS[one_of("method", method, METHODS)]  # (refuses the others)
         # a bare PSD (e.g. a table) has no shaping filter: only frequency integration applies
         if method != "frequency" and not _has_shaping(point.spectrum):
             raise ValueError(
