@@ -206,8 +206,9 @@ class OperatingPoint:
         return len(self.speeds)
 
     def __getitem__(self, index) -> OperatingPoint:
-        """The point at a slice or index array of the speeds (still checked, a view)."""
-        sp = np.atleast_1d(self.speeds[index])
+        """The point at an index, a slice or an index array of the speeds (still checked,
+        read-only)."""
+        sp = _frozen(np.atleast_1d(self.speeds[index]))
         kmh = self.speed_kmh if len(sp) == len(self.speeds) else None
         return OperatingPoint(sp, self.spectrum, self.weighting, kmh)
 

@@ -108,7 +108,9 @@ def test_the_point_is_frozen_and_its_speeds_read_only():
     one = OperatingPoint.from_kmh(100.0)
     with pytest.raises(ValueError, match="read-only"):
         one.speeds[0] = 1.0
-    assert not op[1:].speeds.flags.writeable
+    for part in (op[1:], op[1], op[[0, 1]]):  # a view, a scalar, a copy
+        assert not part.speeds.flags.writeable and part.weighting == op.weighting
+    assert op[-1].speeds.tolist() == [200.0 / 3.6]
 
 
 def test_the_callers_array_is_neither_frozen_nor_shared():
