@@ -8,6 +8,7 @@ import sys
 
 import numpy as np
 import pytest
+import xarray  # noqa: F401 - imported by the first sweep: at collection, not in a test
 
 import ayd_ss
 from ayd_ss import _units
