@@ -105,6 +105,19 @@ class ConvergenceError(RuntimeError):
     """A numerical procedure did not reach its accuracy target."""
 
 
+def all_positive_finite(x: np.ndarray) -> bool:
+    """Every entry finite and > 0 (NaN fails).
+
+    Examples
+    --------
+    >>> all_positive_finite(np.array([1.0, 2.0])), all_positive_finite(np.array([1.0, np.nan]))
+    (True, False)
+    """
+    if x.size <= 64:  # a few values: plain floats beat two reductions
+        return all(0.0 < v < math.inf for v in x.ravel().tolist())
+    return bool(x.min() > 0 and x.max() < math.inf)
+
+
 def check_stable(A: np.ndarray, what: str, *, eigenvalues: np.ndarray | None = None) -> None:
     """Raise :class:`UnstableSystemError` unless every eigenvalue of ``A`` has Re < 0."""
     lam = np.linalg.eigvals(A) if eigenvalues is None else eigenvalues

@@ -19,6 +19,7 @@ from contextlib import contextmanager
 import numpy as np
 
 from .._validation import NumericalAccuracyWarning
+from ..excitation.track import TrackSpectrum
 from ..options import Policy
 
 __all__ = ["error_estimate", "accuracy_verdict", "warn_accuracy", "counted_accuracy_warnings",
@@ -29,7 +30,8 @@ __all__ = ["error_estimate", "accuracy_verdict", "warn_accuracy", "counted_accur
 _EPS = float(np.finfo(float).eps)
 
 
-def vehicle_ok(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy) -> np.ndarray:
+def vehicle_ok(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy,
+               scales=None) -> np.ndarray:
     """Per configuration: stable, well-conditioned, no pole on a weighting pole.
 
     Parameters
@@ -42,6 +44,8 @@ def vehicle_ok(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy) -> np.nda
     mus : sequence of ndarray
         Poles of each weighting filter.
     policy : Policy
+    scales : sequence of ndarray, optional
+        ``max(|mu|, 1)`` of each, if the caller holds them.
 
     Returns
     -------
@@ -49,8 +53,11 @@ def vehicle_ok(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy) -> np.nda
     """
     # ufunc methods, not np.all/np.stack: these run once per call of nmv (a few microseconds)
     ok = (lam.real.max(axis=1) < 0) & (cond <= policy.cond_limit)  # also refuses nan
-    for mu in mus:
-        sep = (np.abs(lam[:, :, None] - mu) / np.maximum(np.abs(mu), 1.0)).min(axis=(1, 2))
+    if scales is None:
+        scales = [np.maximum(np.abs(mu), 1.0) for mu in mus]
+    nb = lam.shape[0]
+    for mu, scale in zip(mus, scales):
+        sep = (np.abs(lam[:, :, None] - mu) / scale).reshape(nb, -1).min(axis=1)
         ok &= sep >= policy.pole_sep
     return ok
 
@@ -114,8 +121,11 @@ def accuracy_verdict(estimate, policy: Policy):
     >>> accuracy_verdict(5e-4, Policy()), accuracy_verdict(1e-12, Policy())
     (1, 0)
     """
+    limit = policy.accuracy_limit
+    if isinstance(estimate, float):  # the per-call case: no arrays
+        return int(estimate * 10 > limit) + int(estimate > limit)
     est = np.asarray(estimate, dtype=float)
-    out = (est * 10 > policy.accuracy_limit).astype(int) + (est > policy.accuracy_limit)
+    out = (est * 10 > limit).astype(int) + (est > limit)
     return int(out) if out.ndim == 0 else out
 
 
@@ -191,13 +201,12 @@ def closed_form_applies(spec) -> bool:
 def track_coefficients(spec, speed_ms):
     """``(gain, a1, a2)`` arrays of the track filter at each speed (m/s); vectorised for
     :class:`~ayd_ss.excitation.track.TrackSpectrum`."""
-    from ..excitation.track import TrackSpectrum
-
     if type(spec) is TrackSpectrum:  # gain = sqrt(A Omc^2 V^3), a1 = V Omc, a2 = V Omr
         v = speed_ms
         return (np.sqrt(spec.A * spec.omega_c ** 2 * v ** 3), v * spec.omega_c,
                 v * spec.omega_r)
-    arr = np.array([spec.shaping_coefficients(float(v)) for v in speed_ms]).reshape(-1, 3)
+    arr = np.array([spec.shaping_coefficients(float(v))
+                    for v in np.ravel(speed_ms)]).reshape(-1, 3)
     return arr[:, 0], arr[:, 1], arr[:, 2]
 
 

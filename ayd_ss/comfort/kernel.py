@@ -40,6 +40,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.linalg as sla
 
+from .._validation import all_positive_finite
 from ..options import Policy
 from . import closed_form as _cf
 
@@ -68,6 +69,10 @@ class WeightingPoles:
         ``W(-mu_h)``.
     s_mu : ndarray (2 nm,)
         ``mu_h`` and ``-mu_h``: where the receptances are needed.
+    scale : ndarray (len(mu),)
+        ``max(|mu|, 1)``: the scale of a vehicle pole's distance to them.
+    key : bytes
+        ``mu`` and ``rw`` as bytes (of floats), for caches keyed by value.
     """
 
     mu: np.ndarray
@@ -77,6 +82,8 @@ class WeightingPoles:
     om_w: np.ndarray
     w_neg_mu: np.ndarray
     s_mu: np.ndarray
+    scale: np.ndarray
+    key: bytes
 
     def at(self, s: np.ndarray) -> np.ndarray:
         """``W`` at the points ``s`` (any shape)."""
@@ -92,9 +99,12 @@ def weighting_poles(mu, rw) -> WeightingPoles:
     keep = mu.imag >= 0
     mu_h, rw_h = mu[keep], rw[keep]
     out = WeightingPoles(mu, rw, mu_h, rw_h, np.where(mu_h.imag > 0, 2.0, 1.0),
-                         (1.0 / (-mu_h[:, None] - mu)) @ rw, np.concatenate([mu_h, -mu_h]))
+                         (1.0 / (-mu_h[:, None] - mu)) @ rw, np.concatenate([mu_h, -mu_h]),
+                         np.maximum(np.abs(mu), 1.0),
+                         np.concatenate([mu, rw]).view(float).tobytes())
     for x in vars(out).values():
-        x.flags.writeable = False
+        if isinstance(x, np.ndarray):
+            x.flags.writeable = False
     return out
 
 
@@ -111,10 +121,12 @@ class ModalStack:
         0 for padding).
     rho_h : ndarray (b, p, nw, nh)
         Residues of ``F_pj`` at ``lam_h``; ``d`` (b, p, nw) its feed-through.
+    rho_w : ndarray (b, p nw, nh)
+        ``rho_h`` times ``om_v``: the real part of its sums counts both poles of a pair.
     q_vehicle : ndarray (b, K nh, r)
         The vehicle poles' correlation weights ``F_later(-lam) R_earlier(lam)``, summed
-        over the terms of each distinct distance, for the output rows: the points under
-        each weighting, then (if ``unweighted``) unweighted.
+        over the terms of each distinct distance, times ``om_v``, for the output rows: the
+        points under each weighting, then (if ``unweighted``) unweighted.
     q_weighting : tuple of ndarray (b, K nm, p)
         The same at each weighting's poles.
     weightings : tuple of WeightingPoles
@@ -137,6 +149,7 @@ class ModalStack:
     lam_h: np.ndarray
     om_v: np.ndarray
     rho_h: np.ndarray
+    rho_w: np.ndarray
     d: np.ndarray
     q_vehicle: np.ndarray
     q_weighting: tuple
@@ -167,6 +180,7 @@ class SpeedParts:
     ex_m: np.ndarray  # (bs, s, 2, nw, nw): the track-pole terms' weights
     tau: np.ndarray  # (bs, s, K): delays of the distinct distances
     weightings: tuple  # per weighting: (X_m (bs, s, K nm), Wr (bs, s, 4))
+    fs: np.ndarray  # (bs, s, nweight + 1, 2): each weighting's track-pole factors, then ones
     terms: tuple
     filt: tuple  # closed_form.track_filter of a1, a2
 
@@ -174,7 +188,7 @@ class SpeedParts:
     def nbytes(self) -> int:
         """Bytes of its own arrays (for the caches bounded in bytes)."""
         arrays = [self.g, self.a1, self.a2, *self.squares, self.sr, self.ex_m, self.tau,
-                  *self.filt,
+                  self.fs, *self.filt,
                   *(x for w in self.weightings for x in w)]
         return int(sum(a.nbytes for a in arrays))
 
@@ -206,8 +220,11 @@ def _correlation_terms(key: bytes):
     u, inv = np.unique(D, return_inverse=True)
     G = np.zeros((len(u), len(later)))
     G[inv, np.arange(len(later))] = weight
+    # the same grouping over every (later, earlier) pair of wheelsets, zero where no term
+    P = np.zeros((nw * nw, len(u)))
+    P[later * nw + earlier, inv] = weight
     plan, clip = _exp_plan(u)
-    out = (later, earlier, weight, D, u, np.ascontiguousarray(G.T), tuple(plan), clip)
+    out = (later, earlier, weight, D, u, np.ascontiguousarray(G.T), tuple(plan), clip, P)
     for a in out:
         if isinstance(a, np.ndarray):
             a.flags.writeable = False
@@ -225,11 +242,13 @@ def correlation_terms(distances) -> tuple:
     Returns
     -------
     tuple
-        ``(later, earlier, weight, D, u, GT, plan, clip)``: the terms (each pair once with
-        weight 2 when its distances differ, both orders with weight 1 when equal, the
+        ``(later, earlier, weight, D, u, GT, plan, clip, P)``: the terms (each pair once
+        with weight 2 when its distances differ, both orders with weight 1 when equal, the
         diagonal), each term's distance ``D``, the distinct distances ``u``, the grouping
-        ``GT`` (nterms, len(u)) with ``GT[t, k] = weight_t`` where ``D_t = u_k``, and the
-        plan of the delay exponentials (:func:`_exp_plan`). Read-only, cached.
+        ``GT`` (nterms, len(u)) with ``GT[t, k] = weight_t`` where ``D_t = u_k``, the plan
+        of the delay exponentials (:func:`_exp_plan`) and the grouping over all wheelset
+        pairs, ``P`` (nw nw, len(u)) with ``P[later_t nw + earlier_t, k] = GT[t, k]``.
+        Read-only, cached.
     """
     x = np.ascontiguousarray(distances, dtype=float).ravel()
     return _correlation_terms(x.tobytes())
@@ -298,8 +317,8 @@ def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, 
     nw = B.shape[1] // 2
     nb, npt = Ca.shape[0], Ca.shape[1]
     terms = correlation_terms(distances)
-    later, earlier, GT = terms[0], terms[1], terms[5]
-    K = GT.shape[1]
+    P = terms[8]
+    K = P.shape[1]
     if blocks:
         ct_ = np.concatenate([Ca[:, :, blk] @ V for blk, V in zip(blocks, Vs)], axis=2)
         bt = np.concatenate([Vi @ B[blk] for blk, Vi in zip(blocks, Vis)], axis=1)
@@ -330,8 +349,10 @@ def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, 
                            - lam[:, :, None]))).reshape(nb, npt, nw, -1)
 
     def grouped(mirror, R):  # terms summed per distinct distance: (b, K, m, p)
-        Q = mirror[:, :, later] * R[:, :, earlier]  # (b, p, t, m)
-        return (Q.transpose(0, 1, 3, 2) @ GT).transpose(0, 3, 2, 1)
+        m = mirror.shape[3]
+        # every (later, earlier) product, then the terms' weights: (b, p, nw nw, m)
+        Q = (mirror[:, :, :, None] * R[:, :, None]).reshape(nb, npt, nw * nw, m)
+        return (Q.transpose(0, 1, 3, 2) @ P).transpose(0, 3, 2, 1)
 
     # mirrored values and residues at the vehicle's poles, then at each weighting's, grouped
     # in one pass (the weighting's poles enter its own rows only)
@@ -346,22 +367,26 @@ def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, 
     rows, q_mu, i = [], [], nh
     for w in wabs:
         # weighted: the vehicle poles' weights times W(lam) W(-lam)
-        wfac = w.at(lam_h) * w.at(-lam_h)  # (b, nh)
+        w_pm = w.at(np.concatenate([lam_h, -lam_h], axis=1))  # W(lam), W(-lam): (b, 2 nh)
+        wfac = w_pm[:, :nh] * w_pm[:, nh:]
         rows.append(q_unw * wfac[:, None, :, None])
         nm = len(w.mu_h)
         q_mu.append(q_all[:, :, i:i + nm].reshape(nb, K * nm, npt))
         i += nm
     if unweighted:
         rows.append(q_unw)
-    q_vehicle = np.concatenate(rows, axis=3).reshape(nb, K * nh, -1)
+    # times the pole weights om_v (2 for a pair, 0 for padding), so that the speed's factors
+    # need not carry them
+    q_vehicle = (np.concatenate(rows, axis=3) * om_v[:, None, :, None]).reshape(nb, K * nh, -1)
     mus = [w.mu for w in wabs]
     # one pole of each pair has the magnitudes and distances of both
-    accepted = _cf.vehicle_ok(lam_h, cond, mus, policy)
+    accepted = _cf.vehicle_ok(lam_h, cond, mus, policy, [w.scale for w in wabs])
     error = _cf.error_estimate(lam_h, cond)
     poles = np.concatenate([lam_h, *(np.broadcast_to(mu, (nb, len(mu))) if nb > 1
                                      else mu[None] for mu in mus)], axis=1)
     error = np.atleast_1d(error)
-    return ModalStack(lam, lam_h, om_v, rho_h, d, q_vehicle, tuple(q_mu), tuple(wabs),
+    rho_w = (rho_h * om_v[:, None, None, :]).reshape(nb, npt * nw, nh)
+    return ModalStack(lam, lam_h, om_v, rho_h, rho_w, d, q_vehicle, tuple(q_mu), tuple(wabs),
                       unweighted, accepted, error, terms, poles, policy,
                       accepted & (error <= policy.accuracy_limit))
 
@@ -525,9 +550,10 @@ def speed_parts(speeds, g, a1, a2, distances, wabs, policy: Policy) -> SpeedPart
             Wr = w.at(sr).real  # (bs, s, 4): W at -a1, -a2, a1, a2
             per_w.append((X_m.reshape(bs, ns, -1), Wr[..., :2] * Wr[..., 2:]))
     squares = tuple((x * x)[0][:, None] if bs == 1 else (x * x)[..., None] for x in (g, a1, a2))
-    out = SpeedParts(g, a1, a2, squares, sr, ex_m, tau, tuple(per_w), terms,
+    fs = np.stack([*(wfac for _, wfac in per_w), np.ones_like(per_w[0][1])], axis=2)
+    out = SpeedParts(g, a1, a2, squares, sr, ex_m, tau, tuple(per_w), fs, terms,
                      _cf.track_filter(a1, a2, policy))
-    for x in (out.sr, out.ex_m, out.tau, *squares, *out.filt,
+    for x in (out.sr, out.ex_m, out.tau, out.fs, *squares, *out.filt,
               *(x for w in per_w for x in w)):
         x.flags.writeable = False
     return out
@@ -586,16 +612,15 @@ def _delayed_variances(stack: ModalStack, sp: SpeedParts):
     bs, ns = sp.g.shape
     K = sp.tau.shape[2]
     shared = bs == 1
-    lam_h, om_v, rho_h = stack.lam_h, stack.om_v, stack.rho_h
+    lam_h = stack.lam_h
     # the vehicle poles' factor per speed: exp(lam tau_k) W_t(lam) W_t(-lam)
     l2s = (lam_h * lam_h)[:, None, :]
     g2, a12, a22 = sp.squares
-    c_v = g2 * om_v[:, None, :] / ((a12 - l2s) * (a22 - l2s))  # (b, s, nh)
+    c_v = g2 / ((a12 - l2s) * (a22 - l2s))  # (b, s, nh); q_vehicle holds om_v
     small = nb * ns <= SMALL
-    if small:  # a few plants and speeds: fewer, larger array operations
-        arg = sp.tau[..., None] * lam_h[:, None, None, :]  # (b, s, K, nh)
-        X_v = np.exp(arg)
-        X_v[arg.real < -clip] = 0.0
+    if small:  # a few plants and speeds: fewer, larger array operations (and no products
+        # of exponentials, whose subnormal range the clip below avoids)
+        X_v = np.exp(sp.tau[..., None] * lam_h[:, None, None, :])  # (b, s, K, nh)
     else:  # exp(lam u_k / V) by products where possible (fewer exponentials)
         X_v = np.empty((nb, ns, K, nh), dtype=complex)
         for kk, how in enumerate(plan):
@@ -615,15 +640,14 @@ def _delayed_variances(stack: ModalStack, sp: SpeedParts):
     out = (X_v.reshape(nb, ns, K * nh) @ stack.q_vehicle).real  # (b, s, r)
     # the receptances at the track poles -a and at +a (real points) at every speed: one
     # pole of each conjugate pair counts twice (real parts)
-    rh = rho_h.reshape(nb, npt * nw, nh)
+    rh = stack.rho_w  # (b, p nw, nh): the residues times om_v
     if small:
-        Vr = ((rh * om_v[:, None, :]) @ (1.0 / (sp.sr.reshape(bs, 1, -1)
-                                                - lam_h[:, :, None]))).real
+        Vr = (rh @ (1.0 / (sp.sr.reshape(bs, 1, -1) - lam_h[:, :, None]))).real
         Vr = (Vr + stack.d.reshape(nb, -1, 1)).reshape(nb, npt, nw, ns, 4)
     else:  # in real arithmetic
         x = sp.sr.reshape(bs, 1, -1) - lam_h.real[:, :, None]  # (b, nh, 4 s)
         y = lam_h.imag[:, :, None]
-        den = om_v[:, :, None] / (x * x + y * y)
+        den = 1.0 / (x * x + y * y)
         Vr = (stack.d.reshape(nb, -1, 1) + np.ascontiguousarray(rh.real) @ (x * den)
               - np.ascontiguousarray(rh.imag) @ (y * den)).reshape(nb, npt, nw, ns, 4)
     # S_a = sum_jl F_j(+a) ex_a[j, l] F_l(-a) per track pole a: the weightings only scale it
@@ -636,8 +660,9 @@ def _delayed_variances(stack: ModalStack, sp: SpeedParts):
         F = Vr.transpose(0, 3, 4, 2, 1)  # (b, s, 4, j, p)
         S = (F[:, :, 2:] * (sp.ex_m @ F[:, :, :2])).sum(axis=3)  # (b, s, 2, p)
     nwt = len(stack.weightings)
+    FS = sp.fs @ S  # (b, s, nweight + 1, p): each weighting's factors, then unweighted
     weighted = np.empty((nwt, nb, ns, npt))
-    for i, (q_mu, (X_m, wfac)) in enumerate(zip(stack.q_weighting, sp.weightings)):
+    for i, (q_mu, (X_m, _)) in enumerate(zip(stack.q_weighting, sp.weightings)):
         wv = out[:, :, i * npt:(i + 1) * npt]
         if wide:  # one product for the whole stack: X_m is the same for every plant
             Qm = q_mu.reshape(nb, K * len(stack.weightings[i].mu_h), npt)
@@ -645,17 +670,16 @@ def _delayed_variances(stack: ModalStack, sp: SpeedParts):
                    ).real.reshape(ns, nb, npt).transpose(1, 0, 2)
         else:
             wv += (X_m @ q_mu).real
-        f = wfac[..., None]  # (bs, s, 2, 1)
-        wv += (S * f).sum(axis=2)
+        wv += FS[:, :, i]
         weighted[i] = wv
     unw = None
     if stack.unweighted:
-        unw = out[:, :, nwt * npt:] + S.sum(axis=2)
+        unw = out[:, :, nwt * npt:] + FS[:, :, nwt]
     policy = stack.policy
     ok = _cf.track_ok(stack.poles, sp.a1, sp.a2, policy, sp.filt)
     ok &= stack.usable[:, None]
     for v, axes in ((weighted, (0, 3)), (unw, 2)):
-        # finite and > 0 (NaN fails both comparisons): two reductions in the usual case
-        if v is not None and not (v.min() > 0 and v.max() < np.inf):
+        # finite and > 0 (NaN fails both comparisons): one test of the whole in the usual case
+        if v is not None and not all_positive_finite(v):
             ok &= np.all(np.isfinite(v) & (v > 0), axis=axes)
     return weighted, unw, ok

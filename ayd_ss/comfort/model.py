@@ -32,6 +32,7 @@ import numpy as np
 from .._units import kmh_to_ms, speed_ms, speeds_ms
 from .._validation import (
     UnstableSystemError,
+    all_positive_finite,
     one_of,
     positive,
 )
@@ -524,9 +525,7 @@ class ComfortModel:
 
 def _physical(vw: np.ndarray, vu: np.ndarray) -> bool:
     """Every variance finite and > 0 (NaN fails)."""
-    if vw.size + vu.size <= 64:  # a few points: plain floats beat four reductions
-        return all(0 < x < math.inf for x in vw.ravel().tolist() + vu.ravel().tolist())
-    return bool(0 < vw.min() and vw.max() < math.inf and 0 < vu.min() and vu.max() < math.inf)
+    return all_positive_finite(vw) and all_positive_finite(vu)
 
 
 def __getattr__(name: str):

@@ -58,8 +58,8 @@ def __getattr__(name: str):
 
 def _coefficients(spectrum, speeds: np.ndarray):
     """``(g, a1, a2)`` of the track filter at each speed, each (1, s)."""
-    coef = _cf.track_coefficients(spectrum, speeds)
-    return tuple(np.asarray(x, dtype=float).reshape(1, -1) for x in coef)
+    return tuple(np.asarray(x, dtype=float).reshape(1, -1)
+                 for x in _cf.track_coefficients(spectrum, speeds.reshape(1, -1)))
 
 
 @byte_bounded(SPEED_PARTS_BYTES)
@@ -76,8 +76,8 @@ def _speed_parts(key: bytes, ns: int, nmu: int, policy) -> SpeedParts:
 
 def _parts(prepared: PreparedPlant, speeds, g, a1, a2, distances) -> SpeedParts:
     w = prepared.modal.weightings[0]
-    key = np.concatenate([speeds.ravel(), g.ravel(), a1.ravel(), a2.ravel(),
-                          np.concatenate([w.mu, w.rw]).view(float), distances]).tobytes()
+    key = b"".join([speeds.tobytes(), g.tobytes(), a1.tobytes(), a2.tobytes(), w.key,
+                    distances.tobytes()])  # float64 arrays, as _speed_parts reads them
     return _speed_parts(key, g.shape[1], len(w.mu), prepared.policy)
 
 
