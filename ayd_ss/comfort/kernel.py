@@ -660,7 +660,9 @@ def _delayed_variances(stack: ModalStack, sp: SpeedParts):
         F = Vr.transpose(0, 3, 4, 2, 1)  # (b, s, 4, j, p)
         S = (F[:, :, 2:] * (sp.ex_m @ F[:, :, :2])).sum(axis=3)  # (b, s, 2, p)
     nwt = len(stack.weightings)
-    FS = sp.fs @ S  # (b, s, nweight + 1, p): each weighting's factors, then unweighted
+    # (b, s, nweight + 1, p): each weighting's factors, then unweighted (elementwise: a
+    # product per (plant, speed) would be thousands of tiny ones for a grid)
+    FS = (sp.fs[..., None] * S[:, :, None]).sum(axis=3)
     weighted = np.empty((nwt, nb, ns, npt))
     for i, (q_mu, (X_m, _)) in enumerate(zip(stack.q_weighting, sp.weightings)):
         wv = out[:, :, i * npt:(i + 1) * npt]
