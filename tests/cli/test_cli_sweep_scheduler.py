@@ -14,6 +14,10 @@ import ayd_ss.cli.sweep as cli_sweep
 from ayd_ss.cli import main
 from ayd_ss.studies.sweep import load_sweep, parts_dir, sweep
 
+# every dask.distributed cluster starts an HTTP server on port 8787 (with the dashboard
+# off too): the clusters of these tests run in one xdist worker, one at a time
+pytestmark = pytest.mark.xdist_group("dask_cluster")
+
 
 @pytest.fixture(scope="module")
 def address():

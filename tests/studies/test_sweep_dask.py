@@ -12,6 +12,10 @@ import ayd_ss.studies.sweep.api as sweep_api
 import ayd_ss.studies.sweep.tasks as sweep_tasks
 from ayd_ss.studies.sweep import parts_dir, sweep
 
+# every dask.distributed cluster starts an HTTP server on port 8787 (with the dashboard
+# off too): the clusters of these tests run in one xdist worker, one at a time
+pytestmark = pytest.mark.xdist_group("dask_cluster")
+
 
 def test_dask_executor_equals_serial(tmp_path):
     kw = dict(speed_kmh=[100.0, 250.0, 300.0], k=[5e6, 1e7], c=[1e5, 5e5, 1e6], chunk_size=2)
