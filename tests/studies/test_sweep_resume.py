@@ -24,9 +24,12 @@ ARGV = ["--speed", SPEEDS, "--k", *map(str, KS), "--c", *map(str, CS), "--jobs",
 
 
 def _cli(out, *extra):
+    # SIGINT as at a terminal: a test runner's worker process may ignore it, and a child
+    # inherits that (Python then installs no KeyboardInterrupt handler)
     return subprocess.Popen([sys.executable, "-m", "ayd_ss", "sweep", *ARGV, "--out", str(out),
                              *extra], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+                            text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
 
 def _interrupt(out, sig, minimum=2, timeout=300.0, extra=()):
@@ -92,10 +95,9 @@ def test_killed_sweep_resumes_without_recomputing(tmp_path):
 
 def test_ctrl_c_exits_130_and_says_how_to_resume(tmp_path):
     out = tmp_path / "i.nc"
-    # a finer speed grid (the last --speed wins): each task takes about twenty times longer,
-    # so the signal lands while tasks remain even when this process is slow to poll (the
-    # other test worker sharing the cores)
-    code, err = _interrupt(out, signal.SIGINT, minimum=1, extra=("--speed", "20:350:0.1"))
+    # a finer speed grid (the last --speed wins): each task takes about four times longer,
+    # so the signal lands while tasks remain even when this process is slow to poll
+    code, err = _interrupt(out, signal.SIGINT, minimum=1, extra=("--speed", "20:350:0.5"))
     assert code == 130
     lines = err.strip().splitlines()
     assert len(lines) == 1 and "re-run the same command to resume" in lines[0], err
