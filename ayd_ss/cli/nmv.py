@@ -66,18 +66,18 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from .._units import kmh_to_ms
-    from ..comfort.model import evaluate
+    from ..comfort.model import evaluate_at
+    from ..comfort.operating_point import OperatingPoint
 
-    try:
-        kmh_to_ms(args.speed, "--speed")
+    try:  # the one conversion of the speed, track and weighting
+        point = OperatingPoint.from_kmh(args.speed, args.track, args.weighting,
+                                        name="--speed", one=True)
     except ValueError as exc:
         raise CliError(str(exc)) from None
     veh = vehicle_from_args(args)
     refuse_method(veh, args.method)
     # nonlinear dampers: the equivalent-linear result (method "equivalent-linear")
-    res = quiet_evaluate(evaluate, veh, args.speed, track=args.track, method=args.method,
-                         weighting=args.weighting)
+    res = quiet_evaluate(evaluate_at, veh, point, method=args.method)
     fit = args.track.fit_error_at(args.speed / 3.6) if hasattr(
         args.track, "fit_error_at") else None  # a fitted PSD table: how well it serves here
     note = args.track.speed_note(args.speed) if hasattr(args.track, "speed_note") else None
