@@ -28,7 +28,7 @@ from .closed_form import (
 )
 from .kernel import delayed_variances, speed_parts, stack_modal
 from .model import ComfortModel, _wab_modal
-from .operating_point import OperatingPoint
+from .operating_point import OperatingPoint, user_point
 from .prepared import BATCH_INSTEAD, refuse_nonlinear
 from .template import as_layout, reduced_batch
 
@@ -151,14 +151,10 @@ def grid_variances(vehicle, speed_ms, k, c, alpha, *, track=None,
     refuse_nonlinear(vehicle, "grid_variances", BATCH_INSTEAD)
     layout = as_layout(vehicle)
     t = reduced_batch(layout)
-    if isinstance(speed_ms, OperatingPoint):
-        if track is not None:
-            raise ValueError(f"track={track!r} is not allowed with an OperatingPoint in "
-                             "grid_variances: expected the track of the point only")
-        point = speed_ms
-    else:  # the one conversion of the speeds (0, 600] km/h and the track
-        point = OperatingPoint.from_ms(speed_ms, "low" if track is None else track,
-                                       name="speed_ms")
+    # the one conversion of the speeds (0, 600] km/h and the track (its weighting unused:
+    # the grid takes its own list)
+    point = user_point(speed_ms, track, None, "grid_variances", kmh=False, one=False,
+                       name="speed_ms")
     sp, spec = point.speeds, point.spectrum
     arrays = [np.asarray(x, dtype=float) for x in (k, c, alpha)]
     for name, x in zip(("k", "c", "alpha"), arrays):

@@ -44,7 +44,7 @@ from .formulas import nmv_from_rms as nmv_from_rms
 from .methods import METHODS
 from .methods.frequency import temporal_psd
 from .methods.frequency import track_response as _track_response
-from .operating_point import OperatingPoint, given_point, user_point
+from .operating_point import OperatingPoint, user_point
 from .operating_point import _preset_spectrum as _preset_spectrum
 from .operating_point import as_spectrum as as_spectrum
 from .plant import REFERENCE_POINTS, Plant, PointMap, as_plant
@@ -366,16 +366,14 @@ class ComfortModel:
         return _track_response(self.prepared, omega, taus)
 
     def _point(self, speed, track, name: str, *, kmh: bool = False, one: bool = True):
-        """The one conversion of a method's speed and track, or the point given instead."""
-        if not isinstance(speed, OperatingPoint):
-            convert = OperatingPoint.from_kmh if kmh else OperatingPoint.from_ms
-            return convert(speed, "low" if track is None else track, self.weighting,
-                           name=name, one=one)
-        point = given_point(speed, track, None, "ComfortModel")
-        if point.weighting != self.weighting or (one and len(point) != 1):
+        """The one conversion of a method's speed and track, or the point given instead
+        (of the model's weighting)."""
+        given = isinstance(speed, OperatingPoint)
+        point = user_point(speed, track, None if given else self.weighting, "ComfortModel",
+                           kmh=kmh, one=one, name=name)
+        if point.weighting != self.weighting:
             raise ValueError(f"{name}={point!r} is not allowed: expected an OperatingPoint "
-                             f"of weighting {self.weighting!r} (the model's)"
-                             + (" and one speed" if one else ""))
+                             f"of weighting {self.weighting!r} (the model's)")
         return point
 
     def psd(self, f_hz: np.ndarray, speed: float | OperatingPoint, track=None, *,

@@ -233,20 +233,38 @@ def given_point(point: OperatingPoint, track, weighting, where: str) -> Operatin
     return point
 
 
-def user_point(speed_kmh, track, weighting, where: str) -> OperatingPoint:
-    """The one conversion of a public entry's one speed (km/h), track (``"low"`` when
-    None) and weighting (``"en12299"`` when None); an :class:`OperatingPoint` of one speed
-    passes as it is.
+def user_point(speed, track, weighting, where: str, *, kmh: bool = True, one: bool = True,
+               name: str | None = None) -> OperatingPoint:
+    """The one conversion of a public entry's speeds (km/h, or m/s with ``kmh=False``),
+    track (``"low"`` when None) and weighting (``"en12299"`` when None); an
+    :class:`OperatingPoint` given instead passes as it is (:func:`given_point`).
+
+    Parameters
+    ----------
+    speed : float, array_like or OperatingPoint
+    track, weighting : optional
+        None when not given.
+    where : str
+        The public entry (for the message of a point with a track or weighting beside it).
+    kmh : bool
+        ``speed`` in km/h (else m/s).
+    one : bool
+        Exactly one speed.
+    name : str, optional
+        The parameter named in an error message.
 
     Examples
     --------
     >>> user_point(300.0, None, None, "nmv").A
     1.08e-06
+    >>> len(user_point([10.0, 20.0], None, None, "grid", kmh=False, one=False))
+    2
     """
-    if isinstance(speed_kmh, OperatingPoint):
-        if len(speed_kmh) != 1:
-            raise ValueError(f"speed_kmh={speed_kmh!r} is not allowed in {where}: expected "
-                             "one speed")
-        return given_point(speed_kmh, track, weighting, where)
-    return OperatingPoint.from_kmh(speed_kmh, "low" if track is None else track,
-                                   "en12299" if weighting is None else weighting, one=True)
+    if isinstance(speed, OperatingPoint):
+        if one and len(speed) != 1:
+            raise ValueError(f"{name or 'speed_kmh'}={speed!r} is not allowed in {where}: "
+                             "expected one speed")
+        return given_point(speed, track, weighting, where)
+    convert = OperatingPoint.from_kmh if kmh else OperatingPoint.from_ms
+    return convert(speed, "low" if track is None else track,
+                   "en12299" if weighting is None else weighting, name=name, one=one)
