@@ -179,7 +179,7 @@ class SpeedParts:
     sr: np.ndarray  # (bs, s, 4): -a1, -a2, a1, a2
     ex_m: np.ndarray  # (bs, s, 2, nw, nw): the track-pole terms' weights
     tau: np.ndarray  # (bs, s, K): delays of the distinct distances
-    weightings: tuple  # per weighting: (X_m (bs, s, K nm), Wr (bs, s, 4))
+    weightings: tuple  # per weighting: X_m (bs, s, K nm)
     fs: np.ndarray  # (bs, s, nweight + 1, 2): each weighting's track-pole factors, then ones
     terms: tuple
     filt: tuple  # closed_form.track_filter of a1, a2
@@ -189,7 +189,7 @@ class SpeedParts:
         """Bytes of its own arrays (for the caches bounded in bytes)."""
         arrays = [self.g, self.a1, self.a2, *self.squares, self.sr, self.ex_m, self.tau,
                   self.fs, *self.filt,
-                  *(x for w in self.weightings for x in w)]
+                  *self.weightings]
         return int(sum(a.nbytes for a in arrays))
 
 
@@ -541,20 +541,20 @@ def speed_parts(speeds, g, a1, a2, distances, wabs, policy: Policy) -> SpeedPart
         ex_m = np.zeros((bs, ns, 2, nw, nw))  # the same as a matrix over (later, earlier)
         ex_m[..., later, earlier] = ex
         tau = u / speeds[..., None]  # (bs, s, K)
-        per_w = []
+        X_ms, wfacs = [], []
         for w in wabs:
             m2 = w.mu_h * w.mu_h
             c_m = gg[..., None] * w.om_w / ((a1 * a1)[..., None] - m2) / (
                 (a2 * a2)[..., None] - m2)
             X_m = np.exp(tau[..., None] * w.mu_h) * c_m[:, :, None, :]  # (bs, s, K, nm)
             Wr = w.at(sr).real  # (bs, s, 4): W at -a1, -a2, a1, a2
-            per_w.append((X_m.reshape(bs, ns, -1), Wr[..., :2] * Wr[..., 2:]))
+            X_ms.append(X_m.reshape(bs, ns, -1))
+            wfacs.append(Wr[..., :2] * Wr[..., 2:])
     squares = tuple((x * x)[0][:, None] if bs == 1 else (x * x)[..., None] for x in (g, a1, a2))
-    fs = np.stack([*(wfac for _, wfac in per_w), np.ones_like(per_w[0][1])], axis=2)
-    out = SpeedParts(g, a1, a2, squares, sr, ex_m, tau, tuple(per_w), fs, terms,
+    fs = np.stack([*wfacs, np.ones_like(wfacs[0])], axis=2)
+    out = SpeedParts(g, a1, a2, squares, sr, ex_m, tau, tuple(X_ms), fs, terms,
                      _cf.track_filter(a1, a2, policy))
-    for x in (out.sr, out.ex_m, out.tau, out.fs, *squares, *out.filt,
-              *(x for w in per_w for x in w)):
+    for x in (out.sr, out.ex_m, out.tau, out.fs, *squares, *out.filt, *X_ms):
         x.flags.writeable = False
     return out
 
@@ -664,7 +664,7 @@ def _delayed_variances(stack: ModalStack, sp: SpeedParts):
     # product per (plant, speed) would be thousands of tiny ones for a grid)
     FS = (sp.fs[..., None] * S[:, :, None]).sum(axis=3)
     weighted = np.empty((nwt, nb, ns, npt))
-    for i, (q_mu, (X_m, _)) in enumerate(zip(stack.q_weighting, sp.weightings)):
+    for i, (q_mu, X_m) in enumerate(zip(stack.q_weighting, sp.weightings)):
         wv = out[:, :, i * npt:(i + 1) * npt]
         if wide:  # one product for the whole stack: X_m is the same for every plant
             Qm = q_mu.reshape(nb, K * len(stack.weightings[i].mu_h), npt)
