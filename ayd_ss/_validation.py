@@ -121,7 +121,9 @@ def all_positive_finite(x: np.ndarray) -> bool:
 def check_stable(A: np.ndarray, what: str, *, eigenvalues: np.ndarray | None = None) -> None:
     """Raise :class:`UnstableSystemError` unless every eigenvalue of ``A`` has Re < 0."""
     lam = np.linalg.eigvals(A) if eigenvalues is None else eigenvalues
-    if lam.size == 0:
+    # the usual case in two ufuncs (it runs once per call of nmv); the refusal below
+    # applies the same threshold with its guard against |lambda| = 0
+    if (lam.real < -1e-12 * np.abs(lam)).all():
         return
     # Relative to each eigenvalue's own magnitude: an undamped mode computes as
     # Re ~ +-1e-16 |lambda| and is refused, while a slow but genuinely stable pole in a

@@ -55,10 +55,8 @@ def vehicle_ok(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy,
     ok = (lam.real.max(axis=1) < 0) & (cond <= policy.cond_limit)  # also refuses nan
     if scales is None:
         scales = [np.maximum(np.abs(mu), 1.0) for mu in mus]
-    nb = lam.shape[0]
     for mu, scale in zip(mus, scales):
-        sep = (np.abs(lam[:, :, None] - mu) / scale).reshape(nb, -1).min(axis=1)
-        ok &= sep >= policy.pole_sep
+        ok &= (np.abs(lam[:, :, None] - mu) / scale).min(axis=(1, 2)) >= policy.pole_sep
     return ok
 
 
@@ -106,7 +104,7 @@ def error_estimate(lam: np.ndarray, cond, gramian: bool = False):
         est = np.maximum(10 * _EPS * np.minimum(cond, spread) * spread ** 2, 1e-11)
     else:
         est = _EPS * cond * spread
-    return float(est) if np.ndim(est) == 0 else est
+    return est if isinstance(est, np.ndarray) and est.ndim else float(est)
 
 
 def accuracy_verdict(estimate, policy: Policy):

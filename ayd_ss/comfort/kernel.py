@@ -44,12 +44,20 @@ from .._validation import all_positive_finite
 from ..options import Policy
 from . import closed_form as _cf
 
+try:  # numpy.linalg.eig's own gufunc (see plant_eig)
+    from numpy.linalg import _umath_linalg
+
+    _EIG = _umath_linalg.eig
+except (ImportError, AttributeError):  # pragma: no cover - another numpy layout
+    _EIG = None
+
 SMALL = 64
 """Up to this many (plant, speed) pairs the kernel evaluates the delay exponentials and the
 receptances at the track poles directly, in a few large operations; above it, by
 products of exponentials and in real arithmetic (fewer operations per pair)."""
 
-__all__ = ["ModalStack", "SpeedParts", "WeightingPoles", "weighting_poles", "stack_eig",
+__all__ = ["ModalStack", "SpeedParts", "WeightingPoles", "weighting_poles", "plant_eig",
+           "stack_eig",
            "modal_stack", "stack_modal", "plant_modal",
            "speed_parts", "delayed_variances", "correlation_terms"]
 
@@ -330,10 +338,12 @@ def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, 
                                 ).transpose(0, 2, 1)[:, None]
     d = Ca @ B[:, nw:] + Da[:, :nw]
     # real systems: one pole of each conjugate pair (weight 2) and the real poles (1)
+    # (ndarray methods and ufuncs, not np.where/np.stack/np.flatnonzero: for one plant this
+    # runs once per call of nmv, where each Python-level numpy function costs microseconds)
     if nb == 1:
         keep = lam[0].imag >= 0
-        lam_h = lam[:, keep]
-        rho_h = rho[..., keep]
+        lam_h = lam.compress(keep, axis=1)
+        rho_h = rho.compress(keep, axis=3)
         om_v = (lam_h.imag > 0) + 1.0
     else:
         up = np.argsort(lam.imag < 0, axis=1, kind="stable")  # Im >= 0 first
@@ -342,53 +352,87 @@ def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, 
         rho_h = np.take_along_axis(rho, up[:, None, None, :nh], axis=3)
         om_v = np.where(lam_h.imag > 0, 2.0, np.where(lam_h.imag == 0, 1.0, 0.0))
     nh = lam_h.shape[1]
-    # F_pj at -lam_h and at +-mu_h of every weighting, in one product
-    at = np.concatenate([-lam_h, *(np.broadcast_to(w.s_mu, (nb, len(w.s_mu))) if nb > 1
-                                   else w.s_mu[None] for w in wabs)], axis=1)
+    neg = -lam_h
+    # the residues times the pole weights (2 for a pair, 0 for padding: exact), so that
+    # neither the grouped terms nor the speed's factors need carry them
+    rho_w = rho_h * om_v[:, None, None, :]
+    # F_pj at -lam_h and at +mu_h, -mu_h of every weighting, in one product
+    s_mu = [w.s_mu for w in wabs]
+    if nb == 1:
+        at = np.concatenate([neg[0], *s_mu])[None]
+    else:
+        s_mu = np.concatenate(s_mu)
+        at = np.concatenate([neg, np.broadcast_to(s_mu, (nb, len(s_mu)))], axis=1)
     f_at = d[..., None] + (rho.reshape(nb, npt * nw, n) @ (1.0 / (at[:, None, :]
                            - lam[:, :, None]))).reshape(nb, npt, nw, -1)
-
-    def grouped(mirror, R):  # terms summed per distinct distance: (b, K, m, p)
-        m = mirror.shape[3]
-        # every (later, earlier) product, then the terms' weights: (b, p, nw nw, m)
-        Q = (mirror[:, :, :, None] * R[:, :, None]).reshape(nb, npt, nw * nw, m)
-        return (Q.transpose(0, 1, 3, 2) @ P).transpose(0, 3, 2, 1)
-
-    # mirrored values and residues at the vehicle's poles, then at each weighting's, grouped
-    # in one pass (the weighting's poles enter its own rows only)
-    mirrors, residues, i = [f_at[..., :nh]], [rho_h], nh
+    # mirrored values (at -pole) and residues at the vehicle's poles, then at each
+    # weighting's (which enter its own rows only): (b, p, nw, nh + sum nm)
+    mirrors, residues, i = [f_at[..., :nh]], [rho_w], nh
     for w in wabs:
         nm = len(w.mu_h)
         mirrors.append(f_at[..., i + nm:i + 2 * nm] * w.w_neg_mu)
         residues.append(f_at[..., i:i + nm] * w.rw_h)
         i += 2 * nm
-    q_all = grouped(np.concatenate(mirrors, axis=3), np.concatenate(residues, axis=3))
+    mirror, R = np.concatenate(mirrors, axis=3), np.concatenate(residues, axis=3)
+    m = mirror.shape[3]
+    # every (later, earlier) product, summed per distinct distance with the terms' weights
+    Q = (mirror[:, :, :, None] * R[:, :, None]).reshape(nb, npt, nw * nw, m)
+    q_all = (Q.transpose(0, 1, 3, 2) @ P).transpose(0, 3, 2, 1)  # (b, K, m, p)
+    # the vehicle poles' terms under each weighting (times W(lam) W(-lam)), then unweighted
     q_unw = q_all[:, :, :nh]  # (b, K, nh, p)
-    rows, q_mu, i = [], [], nh
+    lams = np.concatenate([lam_h, neg], axis=1)
+    rows = []
     for w in wabs:
-        # weighted: the vehicle poles' weights times W(lam) W(-lam)
-        w_pm = w.at(np.concatenate([lam_h, -lam_h], axis=1))  # W(lam), W(-lam): (b, 2 nh)
-        wfac = w_pm[:, :nh] * w_pm[:, nh:]
-        rows.append(q_unw * wfac[:, None, :, None])
+        w_pm = w.at(lams)  # W(lam), W(-lam): (b, 2 nh)
+        rows.append(q_unw * (w_pm[:, :nh] * w_pm[:, nh:])[:, None, :, None])
+    if unweighted:
+        rows.append(q_unw)
+    q_vehicle = np.concatenate(rows, axis=3).reshape(nb, K * nh, -1)
+    q_mu, i = [], nh
+    for w in wabs:
         nm = len(w.mu_h)
         q_mu.append(q_all[:, :, i:i + nm].reshape(nb, K * nm, npt))
         i += nm
-    if unweighted:
-        rows.append(q_unw)
-    # times the pole weights om_v (2 for a pair, 0 for padding), so that the speed's factors
-    # need not carry them
-    q_vehicle = (np.concatenate(rows, axis=3) * om_v[:, None, :, None]).reshape(nb, K * nh, -1)
     mus = [w.mu for w in wabs]
     # one pole of each pair has the magnitudes and distances of both
     accepted = _cf.vehicle_ok(lam_h, cond, mus, policy, [w.scale for w in wabs])
     error = _cf.error_estimate(lam_h, cond)
-    poles = np.concatenate([lam_h, *(np.broadcast_to(mu, (nb, len(mu))) if nb > 1
-                                     else mu[None] for mu in mus)], axis=1)
-    error = np.atleast_1d(error)
-    rho_w = (rho_h * om_v[:, None, None, :]).reshape(nb, npt * nw, nh)
+    if nb == 1:
+        poles = np.concatenate([lam_h[0], *mus])[None]
+    else:
+        poles = np.concatenate([lam_h, *(np.broadcast_to(mu, (nb, len(mu))) for mu in mus)],
+                               axis=1)
+    rho_w = rho_w.reshape(nb, npt * nw, nh)
     return ModalStack(lam, lam_h, om_v, rho_h, rho_w, d, q_vehicle, tuple(q_mu), tuple(wabs),
                       unweighted, accepted, error, terms, poles, policy,
                       accepted & (error <= policy.accuracy_limit))
+
+
+def plant_eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``numpy.linalg.eig(A)`` of one plant's real matrix, the same arrays, faster.
+
+    The same LAPACK routine (``dgeev``, through the gufunc that ``numpy.linalg.eig`` calls)
+    without the wrapper's generic checks and error-state context, about a quarter of the
+    decomposition's time at the reference vehicle's 18 states (once per call of
+    :func:`ayd_ss.nmv`). A matrix with an inf or NaN, or a decomposition that does not
+    converge, goes to ``numpy.linalg.eig`` itself, which raises its ``LinAlgError``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> A = np.array([[0.0, 1.0], [-4.0, -0.4]])
+    >>> lam, V = plant_eig(A)
+    >>> all(np.array_equal(x, y) for x, y in zip((lam, V), np.linalg.eig(A)))
+    True
+    """
+    if _EIG is not None and A.dtype == np.float64 and A.ndim == 2 and np.isfinite(A).all():
+        with np.errstate(invalid="ignore"):  # no convergence: NaN, and numpy's error below
+            lam, V = _EIG(A, signature="d->DD")
+        if not np.isnan(lam).any():
+            if lam.imag.any():
+                return lam, V
+            return lam.real, V.real  # all real: real arrays, as numpy.linalg.eig
+    return np.linalg.eig(A)
 
 
 def stack_eig(A: np.ndarray, blocks=()):

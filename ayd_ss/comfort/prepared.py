@@ -19,7 +19,7 @@ import numpy as np
 from .._validation import check_stable, one_of
 from ..options import Policy
 from ..weighting.filters import WEIGHTINGS, wab_matrices
-from .kernel import ModalStack, plant_modal, weighting_poles
+from .kernel import ModalStack, plant_eig, plant_modal, weighting_poles
 from .plant import Plant
 
 __all__ = ["PreparedPlant", "prepare", "weighting_modal", "refuse_nonlinear",
@@ -198,7 +198,7 @@ def prepare(plant: Plant, weighting: str, policy: Policy) -> PreparedPlant:
     else:
         name = one_of("weighting", weighting, WEIGHTINGS)
         wab, wab_modal = weighting_modal(name)
-    lam, V = np.linalg.eig(plant.A)
+    lam, V = plant_eig(plant.A)
     check_stable(plant.A, "the vehicle", eigenvalues=lam)
     return PreparedPlant(plant, name, wab, plant_modal(plant, lam, V, wab_modal, policy),
                          policy)

@@ -29,7 +29,14 @@ from ..._validation import NumericalAccuracyError, NumericalAccuracyWarning
 from ...options import DEFAULT_POLICY
 from .. import closed_form as _cf
 from ..caches import byte_bounded
-from ..kernel import SpeedParts, delayed_variances, plant_modal, speed_parts, weighting_poles
+from ..kernel import (
+    SpeedParts,
+    delayed_variances,
+    plant_eig,
+    plant_modal,
+    speed_parts,
+    weighting_poles,
+)
 from ..robust import WeightedChain
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -126,7 +133,7 @@ def closed_form_variances(prepared: PreparedPlant, speed: float, spectrum, taus)
     if np.array_equal(taus, plant.delays(speed)):
         w, u, ok = _closed(prepared, np.array([[float(speed)]]), g, a1, a2, plant.distances)
     else:  # other delays: the delays as distances at unit speed, in their own modal form
-        lam, V = np.linalg.eig(plant.A)
+        lam, V = plant_eig(plant.A)
         modal = plant_modal(plant, lam, V, prepared.modal.weightings[0], prepared.policy,
                             distances=taus)
         w, u, ok = _closed(prepared, np.ones((1, 1)), g, a1, a2, taus, modal)
@@ -241,7 +248,7 @@ def _check_accuracy(prepared: PreparedPlant, closed: bool, gramian: bool) -> Non
     est = float(prepared.modal.error[0]) if closed else 0.0
     if not gramian and not _cf.accuracy_verdict(est, policy):
         return  # the usual case: the closed form's estimate is held by the modal form
-    lam, V = np.linalg.eig(prepared.plant.A)
+    lam, V = plant_eig(prepared.plant.A)
     if gramian:
         with np.errstate(all="ignore"):
             cond = float(np.linalg.cond(V, 1))
