@@ -30,6 +30,16 @@ __all__ = ["error_estimate", "accuracy_verdict", "warn_accuracy", "counted_accur
 _EPS = float(np.finfo(float).eps)
 
 
+def _floats(lam: np.ndarray) -> list | None:
+    """The eigenvalues of a stack of one as Python numbers, or None (a stack of several, an
+    empty one, or a NaN, whose comparisons the array path propagates)."""
+    if lam.ndim != 2 or lam.shape[0] != 1 or not lam.shape[1]:
+        return None
+    vals = lam[0].tolist()
+    total = sum(vals)
+    return vals if total == total else None
+
+
 def vehicle_ok(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy,
                scales=None) -> np.ndarray:
     """Per configuration: stable, well-conditioned, no pole on a weighting pole.
@@ -51,10 +61,16 @@ def vehicle_ok(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy,
     -------
     ndarray of bool (b,)
     """
-    # ufunc methods, not np.all/np.stack: these run once per call of nmv (a few microseconds)
-    ok = (lam.real.max(axis=1) < 0) & (cond <= policy.cond_limit)  # also refuses nan
     if scales is None:
         scales = [np.maximum(np.abs(mu), 1.0) for mu in mus]
+    vals = _floats(lam)
+    if vals is not None:  # once per call of nmv: plain floats where they are fewer calls
+        c = float(cond[0])
+        ok = max([x.real for x in vals]) < 0 and c <= policy.cond_limit
+        for mu, scale in zip(mus, scales):
+            ok = ok and float((abs(lam[0][:, None] - mu) / scale).min()) >= policy.pole_sep
+        return np.array([ok])
+    ok = (lam.real.max(axis=1) < 0) & (cond <= policy.cond_limit)  # also refuses nan
     for mu, scale in zip(mus, scales):
         ok &= (np.abs(lam[:, :, None] - mu) / scale).min(axis=(1, 2)) >= policy.pole_sep
     return ok
@@ -98,6 +114,10 @@ def error_estimate(lam: np.ndarray, cond, gramian: bool = False):
     >>> f"{error_estimate(np.array([-1.0, -1e4]), 100.0):.1e}"
     '2.2e-10'
     """
+    vals = None if gramian else _floats(lam)
+    if vals is not None:  # once per call of nmv: plain floats
+        mag = np.abs(lam[0]).tolist()  # (numpy's abs: Python's may differ in the last bit)
+        return np.array([_EPS * float(cond[0]) * (max(mag) / max(min(mag), 1.0))])
     mag = np.abs(lam)
     spread = mag.max(axis=-1) / np.maximum(mag.min(axis=-1), 1.0)
     if gramian:

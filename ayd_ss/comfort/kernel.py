@@ -38,26 +38,18 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-import scipy.linalg as sla
 
 from .._validation import all_positive_finite
 from ..options import Policy
 from . import closed_form as _cf
-
-try:  # numpy.linalg.eig's own gufunc (see plant_eig)
-    from numpy.linalg import _umath_linalg
-
-    _EIG = _umath_linalg.eig
-except (ImportError, AttributeError):  # pragma: no cover - another numpy layout
-    _EIG = None
+from .eigen import inverse, stack_eig
 
 SMALL = 64
 """Up to this many (plant, speed) pairs the kernel evaluates the delay exponentials and the
 receptances at the track poles directly, in a few large operations; above it, by
 products of exponentials and in real arithmetic (fewer operations per pair)."""
 
-__all__ = ["ModalStack", "SpeedParts", "WeightingPoles", "weighting_poles", "plant_eig",
-           "stack_eig",
+__all__ = ["ModalStack", "SpeedParts", "WeightingPoles", "weighting_poles",
            "modal_stack", "stack_modal", "plant_modal",
            "speed_parts", "delayed_variances", "correlation_terms"]
 
@@ -95,6 +87,8 @@ class WeightingPoles:
 
     def at(self, s: np.ndarray) -> np.ndarray:
         """``W`` at the points ``s`` (any shape)."""
+        if s.ndim == 2 and s.shape[0] == 1:  # a matrix-vector product: fewer calls
+            return ((1.0 / (s[0][:, None] - self.mu)) @ self.rw)[None]
         return (1.0 / (s[..., None] - self.mu)) @ self.rw
 
 
@@ -408,72 +402,6 @@ def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, 
                       accepted & (error <= policy.accuracy_limit))
 
 
-def plant_eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``numpy.linalg.eig(A)`` of one plant's real matrix, the same arrays, faster.
-
-    The same LAPACK routine (``dgeev``, through the gufunc that ``numpy.linalg.eig`` calls)
-    without the wrapper's generic checks and error-state context, about a quarter of the
-    decomposition's time at the reference vehicle's 18 states (once per call of
-    :func:`ayd_ss.nmv`). A matrix with an inf or NaN, or a decomposition that does not
-    converge, goes to ``numpy.linalg.eig`` itself, which raises its ``LinAlgError``.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> A = np.array([[0.0, 1.0], [-4.0, -0.4]])
-    >>> lam, V = plant_eig(A)
-    >>> all(np.array_equal(x, y) for x, y in zip((lam, V), np.linalg.eig(A)))
-    True
-    """
-    if _EIG is not None and A.dtype == np.float64 and A.ndim == 2 and np.isfinite(A).all():
-        with np.errstate(invalid="ignore"):  # no convergence: NaN, and numpy's error below
-            lam, V = _EIG(A, signature="d->DD")
-        if not np.isnan(lam).any():
-            if lam.imag.any():
-                return lam, V
-            return lam.real, V.real  # all real: real arrays, as numpy.linalg.eig
-    return np.linalg.eig(A)
-
-
-def stack_eig(A: np.ndarray, blocks=()):
-    """Stacked eigendecompositions of the independent blocks of ``A`` (b, n, n).
-
-    Parameters
-    ----------
-    A : ndarray (b, n, n)
-    blocks : sequence of index arrays
-        State indices of the independent diagonal blocks that reach the outputs (empty:
-        one block of every state).
-
-    Returns
-    -------
-    lam : ndarray (b, n')
-        Eigenvalues of the blocks, concatenated.
-    Vs, Vis : list of ndarray
-        Eigenvectors per block and their inverses (NaN where singular).
-    cond : ndarray (b,)
-        1-norm condition number of the block-diagonal eigenvector matrix.
-    """
-    nb = A.shape[0]
-    lams, Vs, Vis = [], [], []
-    nv = nvi = np.zeros(nb)
-    for blk in blocks or (np.arange(A.shape[1]),):
-        lam_b, V = np.linalg.eig(A[:, blk][:, :, blk])
-        # singular V: caught by the condition test. np.errstate, not catch_warnings: the
-        # blocks run in threads, and catch_warnings is not thread-safe
-        with np.errstate(all="ignore"):
-            try:
-                Vi = np.linalg.inv(V)
-            except np.linalg.LinAlgError:
-                Vi = np.stack([_safe_inv(v) for v in V])
-        nv = np.maximum(nv, np.abs(V).sum(axis=1).max(axis=1))
-        nvi = np.maximum(nvi, np.abs(Vi).sum(axis=1).max(axis=1))
-        lams.append(lam_b)
-        Vs.append(V)
-        Vis.append(Vi)
-    return np.concatenate(lams, axis=1), Vs, Vis, nv * nvi
-
-
 def stack_modal(stack, wabs, policy: Policy, *, unweighted: bool = True) -> ModalStack:
     """The :class:`ModalStack` of a :class:`~ayd_ss.comfort.template.PlantStack`.
 
@@ -496,24 +424,6 @@ def stack_modal(stack, wabs, policy: Policy, *, unweighted: bool = True) -> Moda
         return modal_stack(lam, Vs, Vis, cond, stack.B, stack.Ca, stack.Da, wabs,
                            stack.distances, policy, blocks=stack.blocks,
                            unweighted=unweighted)
-
-
-def _safe_inv(v):
-    try:
-        return np.linalg.inv(v)
-    except np.linalg.LinAlgError:
-        return np.full(v.shape, np.nan, dtype=v.dtype)
-
-
-def _inverse(V: np.ndarray) -> np.ndarray | None:
-    """``V^-1`` by LAPACK ``getrf``/``getri`` (half the overhead of ``np.linalg.inv`` at this
-    size), or None if ``V`` is exactly singular."""
-    getrf, getri = sla.lapack.get_lapack_funcs(("getrf", "getri"), (V,))
-    lu, piv, info = getrf(V)
-    if info != 0:
-        return None
-    Vi, info = getri(lu, piv)
-    return Vi if info == 0 else None
 
 
 def plant_modal(plant, lam, V, wab_modal, policy: Policy, distances=None
@@ -542,7 +452,7 @@ def plant_modal(plant, lam, V, wab_modal, policy: Policy, distances=None
     """
     if wab_modal is None or plant.Da[:, plant.nw:].any():
         return None
-    Vi = _inverse(V)
+    Vi = inverse(V)
     if Vi is None:
         return None
     cond = np.abs(V).sum(axis=0).max() * np.abs(Vi).sum(axis=0).max()  # 1-norm
@@ -707,7 +617,7 @@ def _delayed_variances(stack: ModalStack, sp: SpeedParts):
     # (b, s, nweight + 1, p): each weighting's factors, then unweighted (elementwise: a
     # product per (plant, speed) would be thousands of tiny ones for a grid)
     FS = (sp.fs[..., None] * S[:, :, None]).sum(axis=3)
-    weighted = np.empty((nwt, nb, ns, npt))
+    weighted = np.empty((nwt, nb, ns, npt)) if nwt > 1 else None
     for i, (q_mu, X_m) in enumerate(zip(stack.q_weighting, sp.weightings)):
         wv = out[:, :, i * npt:(i + 1) * npt]
         if wide:  # one product for the whole stack: X_m is the same for every plant
@@ -717,15 +627,21 @@ def _delayed_variances(stack: ModalStack, sp: SpeedParts):
         else:
             wv += (X_m @ q_mu).real
         wv += FS[:, :, i]
-        weighted[i] = wv
+        if weighted is None:  # one weighting: its rows of out, as they are
+            weighted = wv[None]
+        else:
+            weighted[i] = wv
     unw = None
     if stack.unweighted:
-        unw = out[:, :, nwt * npt:] + FS[:, :, nwt]
+        unw = out[:, :, nwt * npt:]
+        unw += FS[:, :, nwt]
     policy = stack.policy
     ok = _cf.track_ok(stack.poles, sp.a1, sp.a2, policy, sp.filt)
     ok &= stack.usable[:, None]
-    for v, axes in ((weighted, (0, 3)), (unw, 2)):
-        # finite and > 0 (NaN fails both comparisons): one test of the whole in the usual case
-        if v is not None and not all_positive_finite(v):
-            ok &= np.all(np.isfinite(v) & (v > 0), axis=axes)
+    # finite and > 0 (NaN fails both comparisons): one test of every value (out holds them)
+    # in the usual case
+    if not all_positive_finite(out):
+        for v, axes in ((weighted, (0, 3)), (unw, 2)):
+            if v is not None:
+                ok &= np.all(np.isfinite(v) & (v > 0), axis=axes)
     return weighted, unw, ok

@@ -19,7 +19,8 @@ import numpy as np
 from .._validation import check_stable, one_of
 from ..options import Policy
 from ..weighting.filters import WEIGHTINGS, wab_matrices
-from .kernel import ModalStack, plant_eig, plant_modal, weighting_poles
+from .eigen import plant_eig
+from .kernel import ModalStack, plant_modal, weighting_poles
 from .plant import Plant
 
 __all__ = ["PreparedPlant", "prepare", "weighting_modal", "refuse_nonlinear",

@@ -29,14 +29,8 @@ from ..._validation import NumericalAccuracyError, NumericalAccuracyWarning
 from ...options import DEFAULT_POLICY
 from .. import closed_form as _cf
 from ..caches import byte_bounded
-from ..kernel import (
-    SpeedParts,
-    delayed_variances,
-    plant_eig,
-    plant_modal,
-    speed_parts,
-    weighting_poles,
-)
+from ..eigen import plant_eig
+from ..kernel import SpeedParts, delayed_variances, plant_modal, speed_parts, weighting_poles
 from ..robust import WeightedChain
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -66,8 +60,10 @@ def __getattr__(name: str):
 
 def _coefficients(spectrum, speeds: np.ndarray):
     """``(g, a1, a2)`` of the track filter at each speed, each (1, s)."""
-    return tuple(np.asarray(x, dtype=float).reshape(1, -1)
-                 for x in _cf.track_coefficients(spectrum, speeds.reshape(1, -1)))
+    out = _cf.track_coefficients(spectrum, speeds.reshape(1, -1))
+    if all(type(x) is np.ndarray and x.dtype == np.float64 and x.ndim == 2 for x in out):
+        return out  # (the ORE spectrum's, already (1, s))
+    return tuple(np.asarray(x, dtype=float).reshape(1, -1) for x in out)
 
 
 @byte_bounded(SPEED_PARTS_BYTES)
@@ -231,8 +227,9 @@ def exact_variances(prepared: PreparedPlant, point: OperatingPoint, *, pade=None
         ok = np.zeros(len(sp), bool)
     # the estimates do not depend on the speed: a route that cannot be vouched for is
     # refused before it runs
-    _check_accuracy(prepared, bool(ok.any()), not ok.all())
-    if not ok.all():  # rare: the robust path, one speed at a time
+    every = bool(ok.all())
+    _check_accuracy(prepared, every or bool(ok.any()), not every)
+    if not every:  # rare: the robust path, one speed at a time
         vw, vu = vw.copy(), vu.copy()
         taus = plant.distances[None, :] / sp[:, None]
         for i in np.flatnonzero(~ok):
