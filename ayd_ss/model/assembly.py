@@ -199,18 +199,101 @@ def _law_matrices_of(e) -> LawMatrices:
     return law_matrices(law, what=f"law of element {e.name!r}")
 
 
+class _Head(NamedTuple):
+    """A description's leading run of constant elements as assembly reads them (see
+    :func:`_head`), read-only."""
+
+    elements: tuple  # the run's Element objects (held, so compared by identity safely)
+    rows_key: tuple  # the frame's rows_key it was made for
+    rows: tuple  # (e, g, ev, law) of each, as _rows gives them
+    scale: float  # max |D| of their laws (all without states)
+    X: np.ndarray  # their stacked rows [G, Ev, dd, dr] (see _stack)
+
+
+def _constant(e) -> bool:
+    """An element whose rows and law cannot change and whose law has no state: immutable
+    rows, a value-keyed library law without states (False for a law that is refused:
+    :func:`_rows` says why)."""
+    law = e.law
+    if not (type(e.G) is MappingProxyType and type(e.E) is MappingProxyType
+            and isinstance(law, DamperModel) and value_keyed(law)):
+        return False
+    try:
+        return _cached_matrices(law).nstates == 0
+    except (TypeError, ValueError):
+        return False
+
+
+def _head(elements, fr: _Frame) -> _Head | None:
+    """The leading run of constant elements (:func:`_constant`: the layout's primary and
+    secondary suspension, which every vehicle built on the layout shares), with the rows
+    :func:`_rows` gives them and their stacked rows, kept on the run's first element.
+
+    The values are those that :func:`_rows` and :func:`_stack` make for these elements:
+    a description assembles to the same bits with or without it.
+    """
+    if not elements:
+        return None
+    e0 = elements[0]
+    hit = e0.__dict__.get("_assembly_head")
+    key = fr.rows_key
+    if hit is not None and (hit.rows_key is key or hit.rows_key == key) \
+            and len(hit.elements) <= len(elements) \
+            and all(a is b for a, b in zip(hit.elements, elements)) \
+            and (len(hit.elements) == len(elements)
+                 or not _constant(elements[len(hit.elements)])):  # the whole run
+        return hit
+    run = []
+    for e in elements:
+        if not _constant(e):
+            break
+        run.append(e)
+    if not run:
+        return None
+    rows, scale = [], 0.0
+    for e in run:
+        m = _cached_matrices(e.law)
+        scale = max(scale, abs(float(m.D[0, 0])))
+        g, ev, _, _ = _element_row(e, fr)
+        rows.append((e, g, ev, m))
+    X = _stack(rows, len(fr.cidx), len(fr.widx))
+    X.flags.writeable = False
+    head = _Head(tuple(run), key, tuple(rows), scale, X)
+    object.__setattr__(e0, "_assembly_head", head)  # frozen: a cache slot
+    return head
+
+
+def _stack(rows, n: int, nw: int) -> np.ndarray:
+    """Elements' rows stacked: ``X = [G, Ev, dd, dr]`` (nel, n + nw + 2), with ``dd, dr``
+    each law's feed-through."""
+    dls: dict[int, tuple] = {}
+    for _, _, _, law in rows:  # mirrored elements share a law: one conversion each
+        if id(law) not in dls:
+            dls[id(law)] = tuple(law.D[0].tolist())
+    return np.fromiter(chain.from_iterable((*g, *ev, *dls[id(law)]) for _, g, ev, law in rows),
+                       float, len(rows) * (n + nw + 2)).reshape(len(rows), n + nw + 2)
+
+
 def _rows(desc: VehicleDescription, frame: _Frame | None = None):
     """Kinematic rows and law matrices per element, in description order, and the slowest
     residualised law rate (``inf`` when none)."""
-    fr = frame or _frame_of(desc)
+    out, rate, _ = _rows_and_head(desc, frame or _frame_of(desc))
+    return out, rate
+
+
+def _rows_and_head(desc: VehicleDescription, fr: _Frame):
+    """:func:`_rows` and the description's :func:`_head` (None if it has none)."""
     elements = desc.elements
+    head = _head(elements, fr)
+    if head is not None:  # its elements' rows are made
+        elements = elements[len(head.elements):]
     # elements often share one law object: validate it once
     mats: dict[int, LawMatrices] = {}
     for e in elements:
         if id(e.law) not in mats:
             mats[id(e.law)] = _law_matrices_of(e)
     # a stiffness negligible for this vehicle: relative to its plain springs
-    scale = fr.kmax
+    scale = fr.kmax if head is None else max(fr.kmax, head.scale)
     for m in mats.values():
         if not m.nstates:
             scale = max(scale, abs(float(m.D[0, 0])))
@@ -219,7 +302,7 @@ def _rows(desc: VehicleDescription, frame: _Frame | None = None):
     key = fr.rows_key
     scaled: dict[tuple, LawMatrices] = {}
     rate = math.inf
-    out = []
+    out = [] if head is None else list(head.rows)
     for e in elements:
         hit = e.__dict__.get("_dense_rows")
         g, ev, gsum, gm = (hit[1] if hit is not None and (hit[0] is key or hit[0] == key)
@@ -239,7 +322,7 @@ def _rows(desc: VehicleDescription, frame: _Frame | None = None):
                 law = scaled.get((id(law), sc)) or scaled.setdefault(
                     (id(law), sc), _scaled(law, sc))
         out.append((e, g, ev, law))  # rows as sequences: stacked by the callers in one call
-    return out, rate
+    return out, rate, head
 
 
 def _balanced(law: LawMatrices, g: list[float], minv: list[float]) -> LawMatrices:
@@ -333,7 +416,7 @@ def assemble(desc: VehicleDescription) -> StateSpaceMatrices:
     StateSpaceMatrices
     """
     fr = _frame_of(desc)
-    rows, rate = _rows(desc, fr)
+    rows, rate, head = _rows_and_head(desc, fr)
     n = len(fr.cidx)
     nw = len(fr.widx)
     nel = len(rows)
@@ -342,13 +425,13 @@ def assemble(desc: VehicleDescription) -> StateSpaceMatrices:
     nl = sum(ne)
     nx = 2 * n + nl
     # Stack the elements in one array: kinematic rows G (nel, n), wheelset rows Ev (nel, nw)
-    # and the feed-through dd, dr of each law.
-    dls: dict[int, tuple] = {}
-    for law in laws:  # mirrored elements share a law: one conversion each
-        if id(law) not in dls:
-            dls[id(law)] = tuple(law.D[0].tolist())
-    X = np.fromiter(chain.from_iterable((*g, *ev, *dls[id(law)]) for _, g, ev, law in rows),
-                    float, nel * (n + nw + 2)).reshape(nel, n + nw + 2)
+    # and the feed-through dd, dr of each law (the leading constant elements' are kept).
+    if head is None:
+        X = _stack(rows, n, nw)
+    elif len(head.rows) == nel:
+        X = head.X
+    else:
+        X = np.concatenate([head.X, _stack(rows[len(head.rows):], n, nw)])
     G, Ev = X[:, :n], X[:, n:n + nw]
 
     A = np.zeros((nx, nx))
@@ -363,25 +446,28 @@ def assemble(desc: VehicleDescription) -> StateSpaceMatrices:
     F[:, :2 * n] = fr.body - GF[:, :2 * n]
     Bz = GF[:, 2 * n:]
     if nl:
-        own = np.repeat(np.arange(nel), ne)  # element of each law state
+        own = [i for i, k in enumerate(ne) for _ in range(k)]  # element of each law state
         dyn = [law for law in laws if law.A.shape[0]]
         bl = np.concatenate([law.B for law in dyn])  # (nl, 2)
         cl = np.concatenate([law.C[0] for law in dyn])  # (nl,)
         o0 = 2 * n
+        ones, values = [], []  # one-state laws: their diagonal entries in one assignment
         for law in dyn:  # block diagonal of the laws
             k = law.A.shape[0]
             if k == 1:
-                A[o0, o0] = law.A[0, 0]
+                ones.append(o0)
+                values.append(law.A[0, 0])
             else:
                 A[o0:o0 + k, o0:o0 + k] = law.A
             o0 += k
+        if ones:
+            A[ones, ones] = values
         Xs = X[own]
         Gs, Es = Xs[:, :n], Xs[:, n:n + nw]
         sl = slice(2 * n, nx)
-        A[sl, :n] = bl[:, :1] * Gs
-        A[sl, n:2 * n] = bl[:, 1:] * Gs
-        B[sl, :nw] = -bl[:, :1] * Es
-        B[sl, nw:] = -bl[:, 1:] * Es
+        # [B_delta, B_delta_dot] times G into (q, q_dot), times -E into (z, z_dot)
+        A[sl, :2 * n] = (bl[:, :, None] * Gs[:, None, :]).reshape(nl, 2 * n)
+        B[sl] = (bl[:, :, None] * -Es[:, None, :]).reshape(nl, 2 * nw)
         F[:, 2 * n:] = -(Gs * cl[:, None]).T
     acc_rows = slice(n, 2 * n)
     A[acc_rows] = fr.minv * F
