@@ -77,3 +77,13 @@ def test_a_stack_of_one_is_judged_as_in_a_larger_stack():
         assert one_ok.shape == one_err.shape == (1,)
         assert one_ok[0] == two_ok[0] == two_ok[1], t
         assert one_err[0] == two_err[0] or (np.isnan(one_err[0]) and np.isnan(two_err[0])), t
+
+
+def test_plant_eig_without_the_gufunc_is_numpy_eig(monkeypatch):
+    from ayd_ss.comfort import eigen
+
+    monkeypatch.setattr(eigen, "_EIG", None)  # another numpy layout: the public function
+    A = as_plant(Vehicle()).A
+    lam, V = plant_eig(A)
+    ref = np.linalg.eig(A)
+    assert _same(lam, ref.eigenvalues) and _same(V, ref.eigenvectors)
