@@ -99,12 +99,14 @@ from .comfort.indices import (
 from .comfort.methods import METHODS as METHODS
 from .comfort.model import (
     ComfortModel as ComfortModel,
-    NMVResult as NMVResult,
-    PointComfort as PointComfort,
-    comfort_class as comfort_class,
     evaluate as evaluate,
     nmv as nmv,
     nmv_from_rms as nmv_from_rms,
+)
+from .comfort.results import (
+    NMVResult as NMVResult,
+    PointComfort as PointComfort,
+    comfort_class as comfort_class,
 )
 from .comfort.operating_point import OperatingPoint as OperatingPoint
 from .comfort.plant import Plant as Plant

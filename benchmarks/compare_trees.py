@@ -10,11 +10,13 @@ Each tree is a directory holding the package ``ayd_ss`` (e.g. ``git worktree add
 called alternately in blocks of 100 calls, each with a new Maxwell damper (no cache hits),
 at 300 km/h; the order of the two blocks alternates between rounds. Prints per tree the
 median, lower quartile and minimum of the thread CPU time of one call, the ratio of the
-medians (new / old) and the load average.
+medians (new / old), the median and quartiles of the ratio of each round's two block
+medians (robust to the machine's speed drifting between rounds) and the load average.
 
 Then the same for ``ayd_ss.nmv_many``: alternate calls of 2000 random configurations
 each (speeds 20-600 km/h), and the throughput (configurations per CPU second, from the
-median call) of each tree and its ratio (new / old); and for the design grid
+median call) of each tree and its ratio (new / old), with the median over rounds of each
+round's ratio; and for the design grid
 (``ayd_ss.comfort.grid.grid_variances``, the sweeps' kernel): 500 configurations at 40
 speeds with two weightings, in (configuration, speed) points per CPU second.
 """
@@ -64,25 +66,32 @@ def main() -> None:
     n = rounds * 2 * block
     ks, cs, als = 10 ** rng.uniform(6, 8, n), 10 ** rng.uniform(4, 6, n), rng.uniform(0, 30, n)
     times: list[list[float]] = [[], []]
+    rounds_med: list[list[float]] = [[], []]  # each block's median, per tree
     j = 0
     clock = time.thread_time
     for r in range(rounds):
         for which in ((0, 1) if r % 2 == 0 else (1, 0)):
             pkg, mods = loaded[which]
             sys.modules.update(mods)  # a lazy import inside the package finds its own tree
+            t_block = []
             for _ in range(block):
                 t0 = clock()
                 pkg.nmv(300.0, k=ks[j], c=cs[j], alpha_deg=als[j])
-                times[which].append(clock() - t0)
+                t_block.append(clock() - t0)
                 j += 1
+            times[which] += t_block
+            rounds_med[which].append(float(np.median(t_block)))
             for k in mods:
                 del sys.modules[k]
     for tree, t in zip(trees, times):
         a = 1e3 * np.array(t)
         print(f"{tree}: median {np.median(a):.4f} ms, p25 {np.percentile(a, 25):.4f}, "
               f"min {a.min():.4f} (n={a.size})")
+    per_round = np.array(rounds_med[1]) / np.array(rounds_med[0])
     print(f"new / old (medians): {np.median(times[1]) / np.median(times[0]):.3f}; "
-          f"load average {os.getloadavg()[0]:.2f}")
+          f"per round (the two trees' blocks of one round, back to back): median "
+          f"{np.median(per_round):.3f}, quartiles {np.percentile(per_round, 25):.3f} to "
+          f"{np.percentile(per_round, 75):.3f}; load average {os.getloadavg()[0]:.2f}")
     many_times: list[list[float]] = [[], []]
     nb = 2000
     for r in range(max(4, rounds // 3)):
@@ -99,8 +108,9 @@ def main() -> None:
     rate = [nb / np.median(t) for t in many_times]
     for tree, x, t in zip(trees, rate, many_times):
         print(f"{tree}: nmv_many {x:.0f} configurations/s (median of {len(t)} calls of {nb})")
-    print(f"nmv_many throughput new / old: {rate[1] / rate[0]:.3f}; "
-          f"load average {os.getloadavg()[0]:.2f}")
+    pr = np.array(many_times[0]) / np.array(many_times[1])
+    print(f"nmv_many throughput new / old: {rate[1] / rate[0]:.3f}; per round: median "
+          f"{np.median(pr):.3f}; load average {os.getloadavg()[0]:.2f}")
     grid_times: list[list[float]] = [[], []]
     nv, sp = 500, np.linspace(20.0, 600.0, 40) / 3.6
     for r in range(max(4, rounds // 3)):
@@ -118,8 +128,9 @@ def main() -> None:
     grate = [nv * len(sp) / np.median(t) for t in grid_times]
     for tree, x in zip(trees, grate):
         print(f"{tree}: grid {x:.0f} points/s (median of {len(grid_times[0])} calls)")
-    print(f"grid throughput new / old: {grate[1] / grate[0]:.3f}; "
-          f"load average {os.getloadavg()[0]:.2f}")
+    pr = np.array(grid_times[0]) / np.array(grid_times[1])
+    print(f"grid throughput new / old: {grate[1] / grate[0]:.3f}; per round: median "
+          f"{np.median(pr):.3f}; load average {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":

@@ -207,6 +207,10 @@ def track_ok(poles: np.ndarray, a1: np.ndarray, a2: np.ndarray, policy: Policy,
     ndarray of bool (b, s)
     """
     aa, scale, apart = track_filter(a1, a2, policy) if filt is None else filt
+    if poles.shape[0] == 1 and apart.shape == (1, 1):  # one plant at one speed (nmv): the
+        # same operations without the broadcast over (plant, speed), a third of the time
+        sep = (np.abs(poles[0] + aa[0, 0]).min(axis=1) / scale[0, 0]).min()
+        return apart & (sep >= policy.track_pole_sep)
     sep = (np.abs(poles[:, None, None, :] + aa).min(axis=3) / scale).min(axis=2)
     return (sep >= policy.track_pole_sep) & apart
 

@@ -28,7 +28,8 @@ def plant_eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     without the wrapper's generic checks and error-state context, about a quarter of the
     decomposition's time at the reference vehicle's 18 states (once per call of
     :func:`ayd_ss.nmv`). A matrix with an inf or NaN, or a decomposition that does not
-    converge, goes to ``numpy.linalg.eig`` itself, which raises its ``LinAlgError``.
+    converge (the gufunc signals it as an invalid operation), goes to ``numpy.linalg.eig``
+    itself, which raises its ``LinAlgError``.
 
     Examples
     --------
@@ -39,12 +40,14 @@ def plant_eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     True
     """
     if _EIG is not None and A.dtype == np.float64 and A.ndim == 2 and np.isfinite(A).all():
-        with np.errstate(invalid="ignore"):  # no convergence: NaN, and numpy's error below
-            lam, V = _EIG(A, signature="d->DD")
-        if not np.isnan(lam).any():
-            if lam.imag.any():
-                return lam, V
-            return lam.real, V.real  # all real: real arrays, as numpy.linalg.eig
+        try:
+            with np.errstate(invalid="raise"):  # no convergence: numpy's error below
+                lam, V = _EIG(A, signature="d->DD")
+        except FloatingPointError:
+            return np.linalg.eig(A)
+        if lam.imag.any():
+            return lam, V
+        return lam.real, V.real  # all real: real arrays, as numpy.linalg.eig
     return np.linalg.eig(A)
 
 

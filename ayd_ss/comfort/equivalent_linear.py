@@ -47,9 +47,10 @@ from ..dampers.nonlinear_dynamics import (
 from ..model.assembly import assemble
 from ..model.elements import VehicleDescription
 from ..model.vehicle import Vehicle
-from .model import ComfortModel, NMVResult, PointComfort, comfort_class, nmv_from_rms
+from .model import ComfortModel, nmv_from_rms
 from .operating_point import OperatingPoint
 from .plant import Plant, PointMap
+from .results import NMVResult, PointComfort, comfort_class
 
 __all__ = ["TOLERANCE", "ANDERSON_MEMORY", "WARN_ERROR", "ERROR_TABLE", "KNEE_EXPONENT",
            "EquivalentLinearWarning", "DamperLinearisation", "Linearisation", "linearise",

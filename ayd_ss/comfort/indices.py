@@ -133,7 +133,7 @@ class IndexResult:
         Label of the track.
     info : dict
         For an equivalent-linear result, ``info["equivalent_linear"]``: each damper's
-        ``c_eq`` and ``sigma_v`` (see :attr:`ayd_ss.comfort.model.NMVResult.info`).
+        ``c_eq`` and ``sigma_v`` (see :attr:`ayd_ss.comfort.results.NMVResult.info`).
     """
 
     index: str
@@ -151,7 +151,7 @@ class IndexResult:
     def to_dict(self) -> dict:
         """JSON form (``ayd-ss comfort --json``); an equivalent-linear result adds
         ``equivalent_linear`` (and ``warnings``)."""
-        from .model import _linearisation_dict
+        from .results import _linearisation_dict
 
         return {"index": self.index, "symbol": self.symbol, "values": dict(self.values),
                 "rms": dict(self.rms), "comfort": dict(self.comfort), "unit": self.unit,
@@ -162,7 +162,7 @@ class IndexResult:
     def table(self) -> str:
         """Plain-text table (and, for an equivalent-linear result, each damper's ``c_eq``
         and ``sigma_v``)."""
-        from .model import linearisation_lines
+        from .results import linearisation_lines
 
         lines = [f"{'point':<8}{self.symbol:>10}{'a_w (m/s2)':>12}  comfort"]
         for k, v in self.values.items():

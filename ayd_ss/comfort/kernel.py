@@ -585,7 +585,10 @@ def _delayed_variances(stack: ModalStack, sp: SpeedParts):
     small = nb * ns <= SMALL
     if small:  # a few plants and speeds: fewer, larger array operations (and no products
         # of exponentials, whose subnormal range the clip below avoids)
-        X_v = np.exp(sp.tau[..., None] * lam_h[:, None, None, :])  # (b, s, K, nh)
+        if nb * ns == 1:  # the same values, without broadcasting two operands
+            X_v = np.exp(sp.tau[0, 0][:, None] * lam_h[0])[None, None]
+        else:
+            X_v = np.exp(sp.tau[..., None] * lam_h[:, None, None, :])  # (b, s, K, nh)
     else:  # exp(lam u_k / V) by products where possible (fewer exponentials)
         X_v = np.empty((nb, ns, K, nh), dtype=complex)
         for kk, how in enumerate(plan):
