@@ -34,11 +34,12 @@ caller sends what it refuses to the robust route (:mod:`ayd_ss.comfort.robust`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 
+from .._frozen import unchecked
 from .._validation import all_positive_finite
 from ..options import Policy
 from . import closed_form as _cf
@@ -168,16 +169,6 @@ class ModalStack:
     def npoints(self) -> int:
         return self.d.shape[1]
 
-    @classmethod
-    def _of(cls, *values) -> ModalStack:
-        """The stack of its fields' values in order, without the frozen dataclass's
-        per-field ``object.__setattr__`` (it is built once per call of nmv)."""
-        out = object.__new__(cls)
-        out.__dict__.update(zip(_MODAL_FIELDS, values))
-        return out
-
-
-_MODAL_FIELDS = tuple(f.name for f in fields(ModalStack))
 
 
 @dataclass(frozen=True, eq=False)
@@ -408,9 +399,9 @@ def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, 
         poles = np.concatenate([lam_h, *(np.broadcast_to(mu, (nb, len(mu))) for mu in mus)],
                                axis=1)
     rho_w = rho_w.reshape(nb, npt * nw, nh)
-    return ModalStack._of(lam, lam_h, om_v, rho_h, rho_w, d, q_vehicle, tuple(q_mu),
-                          tuple(wabs), unweighted, accepted, error, terms, poles, policy,
-                          accepted & (error <= policy.accuracy_limit))
+    return unchecked(ModalStack, lam, lam_h, om_v, rho_h, rho_w, d, q_vehicle, tuple(q_mu),
+                     tuple(wabs), unweighted, accepted, error, terms, poles, policy,
+                     accepted & (error <= policy.accuracy_limit))
 
 
 def stack_modal(stack, wabs, policy: Policy, *, unweighted: bool = True) -> ModalStack:

@@ -40,7 +40,8 @@ __all__ = ["REFERENCE_POINTS", "Plant", "RateForm", "as_plant", "PointMap"]
 REFERENCE_POINTS = MappingProxyType({"center": "C", "front": "B1", "rear": "B2"})
 """User-facing aliases of the reference vehicle's points C, B1, B2."""
 
-_ALIAS_OF = {v: k for k, v in REFERENCE_POINTS.items()}
+REFERENCE_LABELS = MappingProxyType({v: k for k, v in REFERENCE_POINTS.items()})
+"""The alias of each reference point (C -> center, B1 -> front, B2 -> rear), for tables."""
 
 RATE_FORM_RTOL = 1e-9
 """Largest relative residual of ``Ca S_j + Da_zj = 0`` accepted by :meth:`Plant.rate_form`."""
@@ -161,7 +162,7 @@ class Plant:
     @property
     def labels(self) -> tuple[str, ...]:
         """Result keys of the points: ``center/front/rear`` for C/B1/B2, else the name."""
-        return tuple(_ALIAS_OF.get(p, p) for p in self.points)
+        return tuple(REFERENCE_LABELS.get(p, p) for p in self.points)
 
     def delays(self, speed: float) -> np.ndarray:
         """Wheelset delays ``tau_j = d_j / speed`` (s); ``speed`` in m/s, already checked."""

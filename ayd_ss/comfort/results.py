@@ -9,12 +9,13 @@ JSON and HTML forms.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 
+from .._frozen import unchecked
 from .formulas import nmv_from_rms
 from .operating_point import OperatingPoint
+from .plant import REFERENCE_LABELS as _LABEL
 from .plant import REFERENCE_POINTS, PointMap
 
 __all__ = ["COMFORT_SCALE", "comfort_class", "PointComfort", "NMVResult",
@@ -67,7 +68,6 @@ class PointComfort:
                 "comfort": self.comfort}
 
 
-_LABEL = {v: k for k, v in REFERENCE_POINTS.items()}
 
 
 @dataclass(frozen=True)
@@ -214,26 +214,12 @@ def linearisation_lines(info: dict) -> list[str]:
     return lines
 
 
-def _frozen(cls, names: tuple, values) -> object:
-    """An instance of the frozen dataclass ``cls`` (no ``__post_init__``) of its fields'
-    values, without the per-field ``object.__setattr__`` of its ``__init__`` (the results
-    of every call of nmv are built this way)."""
-    out = object.__new__(cls)
-    out.__dict__.update(zip(names, values))
-    return out
-
-
-_POINT_FIELDS = tuple(f.name for f in dataclasses.fields(PointComfort))
-_RESULT_FIELDS = tuple(f.name for f in dataclasses.fields(NMVResult))
-
-
 def _result(names, vw, vu, point: OperatingPoint, method) -> NMVResult:
     rms = [math.sqrt(x) for x in vw.tolist()]  # correctly rounded, as np.sqrt
     rmsu = [math.sqrt(x) for x in vu.tolist()]
     pts = PointMap()
     for name, r, ru in zip(names, rms, rmsu):
         v = nmv_from_rms(r)
-        pts[name] = _frozen(PointComfort, _POINT_FIELDS, (r, ru, v, comfort_class(v)))
-    return _frozen(NMVResult, _RESULT_FIELDS,
-                   (pts, point.speed_kmh or float(point.speeds_kmh[0]), point.A, method,
-                    point.weighting, {}))
+        pts[name] = unchecked(PointComfort, r, ru, v, comfort_class(v))
+    return unchecked(NMVResult, pts, point.speed_kmh or float(point.speeds_kmh[0]), point.A,
+                     method, point.weighting, {})

@@ -52,10 +52,9 @@ from ..weighting.en12299 import (
     discretise,
 )
 from .model import nmv_from_rms
+from .plant import REFERENCE_LABELS as _LABEL
 from .plant import REFERENCE_POINTS, Plant, PointMap, as_plant
 from .prepared import refuse_nonlinear
-
-_LABEL = {v: k for k, v in REFERENCE_POINTS.items()}
 
 __all__ = ["HOLD_RATE_HZ", "PointSimulation", "SimulationResult", "simulate_comfort",
            "MonteCarloPoint", "DashpotStatistics", "NonlinearSimulation", "simulate_nonlinear"]

@@ -203,9 +203,9 @@ class _Head(NamedTuple):
     """A description's leading run of constant elements as assembly reads them (see
     :func:`_head`), read-only."""
 
-    elements: tuple  # the run's Element objects (held, so compared by identity safely)
     rows_key: tuple  # the frame's rows_key it was made for
-    rows: tuple  # (e, g, ev, law) of each, as _rows gives them
+    rows: tuple  # (e, g, ev, law) of each, as _rows gives them (holding each element, so
+    # that a later description's elements are compared with them by identity safely)
     scale: float  # max |D| of their laws (all without states)
     X: np.ndarray  # their stacked rows [G, Ev, dd, dr] (see _stack)
 
@@ -238,10 +238,10 @@ def _head(elements, fr: _Frame) -> _Head | None:
     hit = e0.__dict__.get("_assembly_head")
     key = fr.rows_key
     if hit is not None and (hit.rows_key is key or hit.rows_key == key) \
-            and len(hit.elements) <= len(elements) \
-            and all(a is b for a, b in zip(hit.elements, elements)) \
-            and (len(hit.elements) == len(elements)
-                 or not _constant(elements[len(hit.elements)])):  # the whole run
+            and len(hit.rows) <= len(elements) \
+            and all(r[0] is e for r, e in zip(hit.rows, elements)) \
+            and (len(hit.rows) == len(elements)
+                 or not _constant(elements[len(hit.rows)])):  # the whole run
         return hit
     run = []
     for e in elements:
@@ -258,7 +258,7 @@ def _head(elements, fr: _Frame) -> _Head | None:
         rows.append((e, g, ev, m))
     X = _stack(rows, len(fr.cidx), len(fr.widx))
     X.flags.writeable = False
-    head = _Head(tuple(run), key, tuple(rows), scale, X)
+    head = _Head(key, tuple(rows), scale, X)
     object.__setattr__(e0, "_assembly_head", head)  # frozen: a cache slot
     return head
 
@@ -286,7 +286,7 @@ def _rows_and_head(desc: VehicleDescription, fr: _Frame):
     elements = desc.elements
     head = _head(elements, fr)
     if head is not None:  # its elements' rows are made
-        elements = elements[len(head.elements):]
+        elements = elements[len(head.rows):]
     # elements often share one law object: validate it once
     mats: dict[int, LawMatrices] = {}
     for e in elements:
@@ -446,22 +446,18 @@ def assemble(desc: VehicleDescription) -> StateSpaceMatrices:
     F[:, :2 * n] = fr.body - GF[:, :2 * n]
     Bz = GF[:, 2 * n:]
     if nl:
-        own = [i for i, k in enumerate(ne) for _ in range(k)]  # element of each law state
+        own = np.repeat(np.arange(nel), ne)  # element of each law state
         dyn = [law for law in laws if law.A.shape[0]]
         bl = np.concatenate([law.B for law in dyn])  # (nl, 2)
         cl = np.concatenate([law.C[0] for law in dyn])  # (nl,)
         o0 = 2 * n
-        ones, values = [], []  # one-state laws: their diagonal entries in one assignment
         for law in dyn:  # block diagonal of the laws
             k = law.A.shape[0]
             if k == 1:
-                ones.append(o0)
-                values.append(law.A[0, 0])
+                A[o0, o0] = law.A[0, 0]
             else:
                 A[o0:o0 + k, o0:o0 + k] = law.A
             o0 += k
-        if ones:
-            A[ones, ones] = values
         Xs = X[own]
         Gs, Es = Xs[:, :n], Xs[:, n:n + nw]
         sl = slice(2 * n, nx)

@@ -20,6 +20,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
+from .._frozen import unchecked
 from .._lazy import control as ct
 from .._validation import positive
 from ..dampers import DamperModel
@@ -167,12 +168,7 @@ class VehicleDescription:
         """The description without the checks of ``__post_init__``, for a builder whose
         output satisfies them by construction (the reference layout, which builds one per
         vehicle of a sweep); a test holds its descriptions to the checks."""
-        self = object.__new__(cls)
-        for name, value in (("coordinates", coordinates), ("elements", elements),
-                            ("wheelsets", wheelsets), ("points", points),
-                            ("wheelset_positions", wheelset_positions)):
-            object.__setattr__(self, name, value)
-        return self
+        return unchecked(cls, coordinates, elements, wheelsets, points, wheelset_positions)
 
     @property
     def wheelset_distances(self) -> tuple[float, ...]:

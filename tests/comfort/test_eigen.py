@@ -1,6 +1,6 @@
 """One plant's eigendecomposition (``plant_eig``) and the closed form's checks of a stack of
-one give what the generic routes give: ``numpy.linalg.eig`` and the checks of a larger
-stack."""
+one (at one speed) give what the generic routes give: ``numpy.linalg.eig`` and the checks
+of a larger stack."""
 
 from __future__ import annotations
 
@@ -77,6 +77,18 @@ def test_a_stack_of_one_is_judged_as_in_a_larger_stack():
         assert one_ok.shape == one_err.shape == (1,)
         assert one_ok[0] == two_ok[0] == two_ok[1], t
         assert one_err[0] == two_err[0] or (np.isnan(one_err[0]) and np.isnan(two_err[0])), t
+        # the track filter's poles against the paths' poles, one speed
+        a1 = np.array([[10 ** rng.uniform(-1, 3)]])
+        a2 = a1 * (1 + 10 ** rng.uniform(-5, 1)) if t % 4 else a1.copy()
+        if t % 9 == 0:  # a track pole on a path pole
+            a1 = np.array([[-lam[0, 0].real * (1 + 10 ** rng.uniform(-5, -2))]])
+        poles = np.concatenate([lam, mu[None]], axis=1)
+        with np.errstate(all="ignore"):
+            one_tr = closed_form.track_ok(poles, a1, a2, pol)
+            two_tr = closed_form.track_ok(np.concatenate([poles, poles]),
+                                          np.concatenate([a1, a1]), np.concatenate([a2, a2]),
+                                          pol)
+        assert one_tr.shape == (1, 1) and one_tr[0, 0] == two_tr[0, 0] == two_tr[1, 0], t
 
 
 def test_plant_eig_without_the_gufunc_is_numpy_eig(monkeypatch):

@@ -34,7 +34,7 @@ def test_the_same_bits_from_the_cache_and_without_it(damper):
     _forget(desc)
     fresh = assembly.assemble(desc)
     head = desc.elements[0].__dict__.get("_assembly_head")
-    assert head is not None and len(head.elements) == 6  # 4 primary, 2 secondary
+    assert head is not None and len(head.rows) == 6  # 4 primary, 2 secondary
     again = assembly.assemble(desc)
     assert _same(fresh, again)
     # another vehicle on the same layout finds the same run
@@ -53,7 +53,7 @@ def test_a_longer_run_is_not_cut_at_a_cached_shorter_one():
         "extra", dict(els[2].G), {}, Maxwell(1e6, 1e4), "extra"), *els[2:]),
         base.wheelsets, base.points, base.wheelset_positions)
     assembly.assemble(cut)
-    assert len(base.elements[0].__dict__["_assembly_head"].elements) == 2
+    assert len(base.elements[0].__dict__["_assembly_head"].rows) == 2
     # the whole description again: its run is all its elements, not the cached two
     again = assembly.assemble(base)
     _forget(base)
