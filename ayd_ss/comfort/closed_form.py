@@ -22,22 +22,13 @@ from .._validation import NumericalAccuracyWarning
 from ..excitation.track import TrackSpectrum
 from ..options import Policy
 
-__all__ = ["error_estimate", "accuracy_verdict", "warn_accuracy", "counted_accuracy_warnings",
-           "vehicle_ok", "track_ok",
-           "track_filter", "closed_form_applies", "track_coefficients", "run_blocks"]
+__all__ = ["error_estimate", "plant_verdict", "accuracy_verdict", "warn_accuracy",
+           "counted_accuracy_warnings", "vehicle_ok", "track_ok",
+           "track_filter", "closed_form_applies", "ore_coefficients", "track_coefficients",
+           "run_blocks"]
 
 
 _EPS = float(np.finfo(float).eps)
-
-
-def _floats(lam: np.ndarray) -> list | None:
-    """The eigenvalues of a stack of one as Python numbers, or None (a stack of several, an
-    empty one, or a NaN, whose comparisons the array path propagates)."""
-    if lam.ndim != 2 or lam.shape[0] != 1 or not lam.shape[1]:
-        return None
-    vals = lam[0].tolist()
-    total = sum(vals)
-    return vals if total == total else None
 
 
 def vehicle_ok(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy,
@@ -63,13 +54,6 @@ def vehicle_ok(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy,
     """
     if scales is None:
         scales = [np.maximum(np.abs(mu), 1.0) for mu in mus]
-    vals = _floats(lam)
-    if vals is not None:  # once per call of nmv: plain floats where they are fewer calls
-        c = float(cond[0])
-        ok = max([x.real for x in vals]) < 0 and c <= policy.cond_limit
-        for mu, scale in zip(mus, scales):
-            ok = ok and float((abs(lam[0][:, None] - mu) / scale).min()) >= policy.pole_sep
-        return np.array([ok])
     ok = (lam.real.max(axis=1) < 0) & (cond <= policy.cond_limit)  # also refuses nan
     for mu, scale in zip(mus, scales):
         ok &= (np.abs(lam[:, :, None] - mu) / scale).min(axis=(1, 2)) >= policy.pole_sep
@@ -114,10 +98,6 @@ def error_estimate(lam: np.ndarray, cond, gramian: bool = False):
     >>> f"{error_estimate(np.array([-1.0, -1e4]), 100.0):.1e}"
     '2.2e-10'
     """
-    vals = None if gramian else _floats(lam)
-    if vals is not None:  # once per call of nmv: plain floats
-        mag = np.abs(lam[0]).tolist()  # (numpy's abs: Python's may differ in the last bit)
-        return np.array([_EPS * float(cond[0]) * (max(mag) / max(min(mag), 1.0))])
     mag = np.abs(lam)
     spread = mag.max(axis=-1) / np.maximum(mag.min(axis=-1), 1.0)
     if gramian:
@@ -125,6 +105,38 @@ def error_estimate(lam: np.ndarray, cond, gramian: bool = False):
     else:
         est = _EPS * cond * spread
     return est if isinstance(est, np.ndarray) and est.ndim else float(est)
+
+
+def plant_verdict(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy, scales):
+    """:func:`vehicle_ok` and the closed form's :func:`error_estimate` of a stack, in one
+    pass.
+
+    Parameters
+    ----------
+    lam : ndarray (b, n)
+        Eigenvalues (each distinct pole at least once).
+    cond : ndarray (b,)
+    mus, scales : sequence of ndarray
+        Poles of each weighting filter and their ``max(|mu|, 1)``.
+    policy : Policy
+
+    Returns
+    -------
+    accepted : ndarray of bool (b,)
+    error : ndarray (b,)
+    """
+    if lam.shape[0] == 1 and lam.shape[1]:  # one plant (once per call of nmv): the same
+        # operations on plain floats, where they are fewer calls
+        mag = np.abs(lam[0]).tolist()  # (numpy's abs: Python's may differ in the last bit)
+        re = lam[0].real.tolist()
+        total = sum(mag) + sum(re)
+        if total == total:  # (a NaN takes the array path, which refuses it)
+            c = float(cond[0])
+            ok = max(re) < 0 and c <= policy.cond_limit
+            for mu, scale in zip(mus, scales):
+                ok = ok and float((abs(lam[0][:, None] - mu) / scale).min()) >= policy.pole_sep
+            return np.array([ok]), np.array([_EPS * c * (max(mag) / max(min(mag), 1.0))])
+    return vehicle_ok(lam, cond, mus, policy, scales), error_estimate(lam, cond)
 
 
 def accuracy_verdict(estimate, policy: Policy):
@@ -220,13 +232,18 @@ def closed_form_applies(spec) -> bool:
     return hasattr(spec, "shaping_coefficients") and not hasattr(spec, "rate_shaping_matrices")
 
 
+def ore_coefficients(A: float, omega_c: float, omega_r: float, speed_ms):
+    """``(gain, a1, a2)`` of the ORE B176 track filter at the speeds ``speed_ms`` (m/s, an
+    array): ``gain = sqrt(A Omc^2 V^3)``, ``a1 = V Omc``, ``a2 = V Omr``."""
+    v = speed_ms
+    return np.sqrt(A * omega_c ** 2 * v ** 3), v * omega_c, v * omega_r
+
+
 def track_coefficients(spec, speed_ms):
     """``(gain, a1, a2)`` arrays of the track filter at each speed (m/s); vectorised for
     :class:`~ayd_ss.excitation.track.TrackSpectrum`."""
-    if type(spec) is TrackSpectrum:  # gain = sqrt(A Omc^2 V^3), a1 = V Omc, a2 = V Omr
-        v = speed_ms
-        return (np.sqrt(spec.A * spec.omega_c ** 2 * v ** 3), v * spec.omega_c,
-                v * spec.omega_r)
+    if type(spec) is TrackSpectrum:
+        return ore_coefficients(spec.A, spec.omega_c, spec.omega_r, speed_ms)
     arr = np.array([spec.shaping_coefficients(float(v))
                     for v in np.ravel(speed_ms)]).reshape(-1, 3)
     return arr[:, 0], arr[:, 1], arr[:, 2]

@@ -391,8 +391,7 @@ def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, 
         i += nm
     mus = [w.mu for w in wabs]
     # one pole of each pair has the magnitudes and distances of both
-    accepted = _cf.vehicle_ok(lam_h, cond, mus, policy, [w.scale for w in wabs])
-    error = _cf.error_estimate(lam_h, cond)
+    accepted, error = _cf.plant_verdict(lam_h, cond, mus, policy, [w.scale for w in wabs])
     if nb == 1:
         poles = np.concatenate([lam_h[0], *mus])[None]
     else:

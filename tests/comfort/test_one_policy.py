@@ -18,7 +18,7 @@ from ayd_ss.studies.sweep import sweep
 def spy(monkeypatch):
     """Record (function name, policy) of every acceptance decision."""
     calls = []
-    for name in ("vehicle_ok", "track_ok"):
+    for name in ("plant_verdict", "track_ok"):
         real = getattr(closed_form, name)
 
         def wrapped(*args, _real=real, _name=name):
@@ -44,7 +44,7 @@ def test_every_entry_reaches_the_acceptance_functions_with_the_policy_in_force(s
     with set_options(track_pole_sep=3e-4) as policy:  # a new instance, not the default
         ENTRIES[entry]()
     names = {n for n, _ in spy}
-    assert names == {"vehicle_ok", "track_ok"}, entry
+    assert names == {"plant_verdict", "track_ok"}, entry
     assert all(p is policy for _, p in spy), entry
 
 

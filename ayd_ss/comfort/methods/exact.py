@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..._validation import NumericalAccuracyError, NumericalAccuracyWarning
+from ...excitation.track import TrackSpectrum
 from ...options import DEFAULT_POLICY
 from .. import closed_form as _cf
 from ..caches import byte_bounded
@@ -67,22 +68,41 @@ def _coefficients(spectrum, speeds: np.ndarray):
 
 
 @byte_bounded(SPEED_PARTS_BYTES)
-def _speed_parts(key: bytes, ns: int, nmu: int, policy) -> SpeedParts:
-    """:func:`~ayd_ss.comfort.kernel.speed_parts` of the speeds, filter coefficients,
-    weighting poles and residues and distances concatenated in ``key`` (cached, bounded in
-    bytes: a damper sweep repeats its speeds)."""
+def _speed_parts(key: bytes, ns: int, nmu: int, ore: bool, policy) -> SpeedParts:
+    """:func:`~ayd_ss.comfort.kernel.speed_parts` of the speeds, the track filter, the
+    weighting poles and residues and the distances concatenated in ``key`` (cached, bounded
+    in bytes: a damper sweep repeats its speeds). The track filter is its coefficients
+    ``g, a1, a2`` at each speed, or with ``ore`` the ORE B176 spectrum's ``A, omega_c,
+    omega_r`` (the coefficients are then computed here, once per batch)."""
     x = np.frombuffer(key, float)
-    sp, g, a1, a2 = (x[i * ns:(i + 1) * ns].reshape(1, ns) for i in range(4))
-    w = x[4 * ns:4 * ns + 4 * nmu].view(complex)
+    sp = x[:ns].reshape(1, ns)
+    if ore:
+        g, a1, a2 = _cf.ore_coefficients(*(float(t) for t in x[ns:ns + 3]), sp)
+        i = ns + 3
+    else:
+        g, a1, a2 = (x[i * ns:(i + 1) * ns].reshape(1, ns) for i in range(1, 4))
+        i = 4 * ns
+    w = x[i:i + 4 * nmu].view(complex)
     wab = weighting_poles(w[:nmu], w[nmu:])
-    return speed_parts(sp, g, a1, a2, x[4 * ns + 4 * nmu:], (wab,), policy)
+    return speed_parts(sp, g, a1, a2, x[i + 4 * nmu:], (wab,), policy)
 
 
 def _parts(prepared: PreparedPlant, speeds, g, a1, a2, distances) -> SpeedParts:
+    """The speed parts at ``speeds`` (1, s) of the track filter ``g, a1, a2`` (1, s)."""
     w = prepared.modal.weightings[0]
     key = b"".join([speeds.tobytes(), g.tobytes(), a1.tobytes(), a2.tobytes(), w.key,
                     distances.tobytes()])  # float64 arrays, as _speed_parts reads them
-    return _speed_parts(key, g.shape[1], len(w.mu), prepared.policy)
+    return _speed_parts(key, g.shape[1], len(w.mu), False, prepared.policy)
+
+
+def _spectrum_parts(prepared: PreparedPlant, speeds, spectrum, distances) -> SpeedParts:
+    """The speed parts of ``spectrum`` at ``speeds`` (1, s) behind ``distances``."""
+    if type(spectrum) is TrackSpectrum:  # the usual case: no coefficient arrays per call
+        w = prepared.modal.weightings[0]
+        key = b"".join([speeds.tobytes(), np.array([spectrum.A, spectrum.omega_c,
+                        spectrum.omega_r]).tobytes(), w.key, distances.tobytes()])
+        return _speed_parts(key, speeds.shape[1], len(w.mu), True, prepared.policy)
+    return _parts(prepared, speeds, *_coefficients(spectrum, speeds.ravel()), distances)
 
 
 def closed_form_ok(prepared: PreparedPlant, a1, a2) -> np.ndarray:
@@ -96,9 +116,8 @@ def closed_form_ok(prepared: PreparedPlant, a1, a2) -> np.ndarray:
     return _cf.track_ok(modal.poles, a1, a2, prepared.policy)[0]
 
 
-def _closed(prepared: PreparedPlant, speeds, g, a1, a2, distances, modal=None):
+def _closed(prepared: PreparedPlant, parts: SpeedParts, modal=None):
     """The kernel on one plant: weighted, unweighted (s, p) and accepted (s,)."""
-    parts = _parts(prepared, speeds, g, a1, a2, distances)
     w, u, ok = delayed_variances(prepared.modal if modal is None else modal, parts)
     return w[0, 0], u[0], ok[0]
 
@@ -127,12 +146,13 @@ def closed_form_variances(prepared: PreparedPlant, speed: float, spectrum, taus)
     plant = prepared.plant
     taus = np.asarray(taus, dtype=float)
     if np.array_equal(taus, plant.delays(speed)):
-        w, u, ok = _closed(prepared, np.array([[float(speed)]]), g, a1, a2, plant.distances)
+        w, u, ok = _closed(prepared, _parts(prepared, np.array([[float(speed)]]), g, a1, a2,
+                                            plant.distances))
     else:  # other delays: the delays as distances at unit speed, in their own modal form
         lam, V = plant_eig(plant.A)
         modal = plant_modal(plant, lam, V, prepared.modal.weightings[0], prepared.policy,
                             distances=taus)
-        w, u, ok = _closed(prepared, np.ones((1, 1)), g, a1, a2, taus, modal)
+        w, u, ok = _closed(prepared, _parts(prepared, np.ones((1, 1)), g, a1, a2, taus), modal)
     return (w[0], u[0]) if ok[0] else None
 
 
@@ -220,8 +240,8 @@ def exact_variances(prepared: PreparedPlant, point: OperatingPoint, *, pade=None
     sp, spectrum = point.speeds, point.spectrum
     npt = plant.Ca.shape[0]
     if prepared.closed_form and _cf.closed_form_applies(spectrum):
-        g, a1, a2 = _coefficients(spectrum, sp)
-        vw, vu, ok = _closed(prepared, sp.reshape(1, -1), g, a1, a2, plant.distances)
+        vw, vu, ok = _closed(prepared, _spectrum_parts(prepared, sp.reshape(1, -1), spectrum,
+                                                       plant.distances))
     else:
         vw, vu = np.empty((len(sp), npt)), np.empty((len(sp), npt))
         ok = np.zeros(len(sp), bool)
