@@ -121,9 +121,12 @@ def all_positive_finite(x: np.ndarray) -> bool:
 def check_stable(A: np.ndarray, what: str, *, eigenvalues: np.ndarray | None = None) -> None:
     """Raise :class:`UnstableSystemError` unless every eigenvalue of ``A`` has Re < 0."""
     lam = np.linalg.eigvals(A) if eigenvalues is None else eigenvalues
-    # the usual case in two ufuncs (it runs once per call of nmv); the refusal below
-    # applies the same threshold with its guard against |lambda| = 0
-    if (lam.real < -1e-12 * np.abs(lam)).all():
+    # the usual case at once (it runs once per call of nmv: a few values as plain floats);
+    # the refusal below applies the same threshold with its guard against |lambda| = 0
+    if lam.ndim == 1 and lam.size <= 64:
+        if all(r < -1e-12 * m for r, m in zip(lam.real.tolist(), np.abs(lam).tolist())):
+            return
+    elif (lam.real < -1e-12 * np.abs(lam)).all():
         return
     # Relative to each eigenvalue's own magnitude: an undamped mode computes as
     # Re ~ +-1e-16 |lambda| and is refused, while a slow but genuinely stable pole in a

@@ -108,8 +108,9 @@ def error_estimate(lam: np.ndarray, cond, gramian: bool = False):
 
 
 def plant_verdict(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy, scales):
-    """:func:`vehicle_ok` and the closed form's :func:`error_estimate` of a stack, in one
-    pass.
+    """:func:`vehicle_ok`, the closed form's :func:`error_estimate` and whether both allow
+    the closed form (accepted, and the estimate within ``policy.accuracy_limit``) of a
+    stack, in one pass.
 
     Parameters
     ----------
@@ -124,6 +125,7 @@ def plant_verdict(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy, scales
     -------
     accepted : ndarray of bool (b,)
     error : ndarray (b,)
+    usable : ndarray of bool (b,)
     """
     if lam.shape[0] == 1 and lam.shape[1]:  # one plant (once per call of nmv): the same
         # operations on plain floats, where they are fewer calls
@@ -135,8 +137,10 @@ def plant_verdict(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy, scales
             ok = max(re) < 0 and c <= policy.cond_limit
             for mu, scale in zip(mus, scales):
                 ok = ok and float((abs(lam[0][:, None] - mu) / scale).min()) >= policy.pole_sep
-            return np.array([ok]), np.array([_EPS * c * (max(mag) / max(min(mag), 1.0))])
-    return vehicle_ok(lam, cond, mus, policy, scales), error_estimate(lam, cond)
+            est = _EPS * c * (max(mag) / max(min(mag), 1.0))
+            return np.array([ok]), np.array([est]), np.array([ok and est <= policy.accuracy_limit])
+    ok, est = vehicle_ok(lam, cond, mus, policy, scales), error_estimate(lam, cond)
+    return ok, est, ok & (est <= policy.accuracy_limit)
 
 
 def accuracy_verdict(estimate, policy: Policy):

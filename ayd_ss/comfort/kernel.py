@@ -89,7 +89,7 @@ class WeightingPoles:
     def at(self, s: np.ndarray) -> np.ndarray:
         """``W`` at the points ``s`` (any shape)."""
         if s.ndim == 2 and s.shape[0] == 1:  # a matrix-vector product: fewer calls
-            return ((1.0 / (s[0][:, None] - self.mu)) @ self.rw)[None]
+            return (1.0 / (s[0][:, None] - self.mu)).dot(self.rw)[None]
         return (1.0 / (s[..., None] - self.mu)) @ self.rw
 
 
@@ -225,7 +225,7 @@ def _correlation_terms(key: bytes):
     G = np.zeros((len(u), len(later)))
     G[inv, np.arange(len(later))] = weight
     # the same grouping over every (later, earlier) pair of wheelsets, zero where no term
-    P = np.zeros((nw * nw, len(u)))
+    P = np.zeros((nw * nw, len(u)), dtype=complex)  # (for the complex residues: no cast)
     P[later * nw + earlier, inv] = weight
     plan, clip = _exp_plan(u)
     out = (later, earlier, weight, D, u, np.ascontiguousarray(G.T), tuple(plan), clip, P)
@@ -251,7 +251,8 @@ def correlation_terms(distances) -> tuple:
         diagonal), each term's distance ``D``, the distinct distances ``u``, the grouping
         ``GT`` (nterms, len(u)) with ``GT[t, k] = weight_t`` where ``D_t = u_k``, the plan
         of the delay exponentials (:func:`_exp_plan`) and the grouping over all wheelset
-        pairs, ``P`` (nw nw, len(u)) with ``P[later_t nw + earlier_t, k] = GT[t, k]``.
+        pairs, ``P`` (nw nw, len(u), complex) with ``P[later_t nw + earlier_t, k] =
+        GT[t, k]``.
         Read-only, cached.
     """
     x = np.ascontiguousarray(distances, dtype=float).ravel()
@@ -330,8 +331,10 @@ def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, 
         ct_, bt = Ca @ Vs[0], Vis[0] @ B
     n = lam.shape[1]
     # residues rho[b, p, j, k] of F_pj = V_z + s V_zd at lam_k, feed-through d[b, p, j]
-    rho = ct_[:, :, None, :] * (bt[:, :, :nw] + lam[:, :, None] * bt[:, :, nw:]
-                                ).transpose(0, 2, 1)[:, None]
+    # (in C order: the transposed factor would otherwise give its layout to rho, and each
+    # reshape and product below would copy it)
+    rho = np.multiply(ct_[:, :, None, :], (bt[:, :, :nw] + lam[:, :, None] * bt[:, :, nw:]
+                                           ).transpose(0, 2, 1)[:, None], order="C")
     d = Ca @ B[:, nw:] + Da[:, :nw]
     # real systems: one pole of each conjugate pair (weight 2) and the real poles (1)
     # (ndarray methods and ufuncs, not np.where/np.stack/np.flatnonzero: for one plant this
@@ -340,7 +343,7 @@ def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, 
         keep = lam[0].imag >= 0
         lam_h = lam.compress(keep, axis=1)
         rho_h = rho.compress(keep, axis=3)
-        om_v = (lam_h.imag > 0) + 1.0
+        om_v = np.array([[2.0 if x > 0 else 1.0 for x in lam_h[0].imag.tolist()]])
     else:
         up = np.argsort(lam.imag < 0, axis=1, kind="stable")  # Im >= 0 first
         nh = int((lam.imag >= 0).sum(axis=1).max())
@@ -391,7 +394,8 @@ def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, 
         i += nm
     mus = [w.mu for w in wabs]
     # one pole of each pair has the magnitudes and distances of both
-    accepted, error = _cf.plant_verdict(lam_h, cond, mus, policy, [w.scale for w in wabs])
+    accepted, error, usable = _cf.plant_verdict(lam_h, cond, mus, policy,
+                                                [w.scale for w in wabs])
     if nb == 1:
         poles = np.concatenate([lam_h[0], *mus])[None]
     else:
@@ -400,7 +404,7 @@ def modal_stack(lam, Vs, Vis, cond, B, Ca, Da, wabs, distances, policy: Policy, 
     rho_w = rho_w.reshape(nb, npt * nw, nh)
     return unchecked(ModalStack, lam, lam_h, om_v, rho_h, rho_w, d, q_vehicle, tuple(q_mu),
                      tuple(wabs), unweighted, accepted, error, terms, poles, policy,
-                     accepted & (error <= policy.accuracy_limit))
+                     usable)
 
 
 def stack_modal(stack, wabs, policy: Policy, *, unweighted: bool = True) -> ModalStack:

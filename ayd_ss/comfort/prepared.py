@@ -16,6 +16,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from .._frozen import unchecked
 from .._validation import check_stable, one_of
 from ..options import Policy
 from ..weighting.filters import WEIGHTINGS, wab_matrices
@@ -201,5 +202,5 @@ def prepare(plant: Plant, weighting: str, policy: Policy) -> PreparedPlant:
         wab, wab_modal = weighting_modal(name)
     lam, V = plant_eig(plant.A)
     check_stable(plant.A, "the vehicle", eigenvalues=lam)
-    return PreparedPlant(plant, name, wab, plant_modal(plant, lam, V, wab_modal, policy),
-                         policy)
+    return unchecked(PreparedPlant, plant, name, wab,
+                     plant_modal(plant, lam, V, wab_modal, policy), policy)

@@ -441,7 +441,8 @@ def assemble(desc: VehicleDescription) -> StateSpaceMatrices:
     # element adds -G^T F_e with F_e = C_e x_e + dd delta + dr delta_dot, delta = G q - E z,
     # so one product G^T [dd G, dr G, dd E, dr E] gives the stiffness, damping and input terms.
     dd, dr = X[:, n + nw:n + nw + 1], X[:, n + nw + 1:]
-    GF = G.T @ np.concatenate([dd * G, dr * G, dd * Ev, dr * Ev], axis=1)
+    # (ndarray.dot: the same BLAS product as @ without the gufunc machinery)
+    GF = G.T.dot(np.concatenate([dd * G, dr * G, dd * Ev, dr * Ev], axis=1))
     F = np.empty((n, nx))
     F[:, :2 * n] = fr.body - GF[:, :2 * n]
     Bz = GF[:, 2 * n:]
@@ -473,8 +474,8 @@ def assemble(desc: VehicleDescription) -> StateSpaceMatrices:
     npnt = P.shape[0]
     C = np.zeros((2 * npnt, nx))
     D = np.zeros((2 * npnt, 2 * nw))
-    C[:npnt] = P @ A[acc_rows]
-    D[:npnt] = P @ B[acc_rows]
+    C[:npnt] = P.dot(A[acc_rows])
+    D[:npnt] = P.dot(B[acc_rows])
     C[npnt:, :n] = P
     if rate < math.inf:
         _check_separation(A, rate)

@@ -70,13 +70,16 @@ def test_a_stack_of_one_is_judged_as_in_a_larger_stack():
         scale = np.maximum(np.abs(mu), 1.0)
         two, cond2 = np.concatenate([lam, lam[:, ::-1]]), np.concatenate([cond, cond])
         with np.errstate(all="ignore"):
-            one_ok, one_err = closed_form.plant_verdict(lam, cond, [mu], pol, [scale])
-            two_ok, two_err = closed_form.plant_verdict(two, cond2, [mu], pol, [scale])
+            one_ok, one_err, one_use = closed_form.plant_verdict(lam, cond, [mu], pol, [scale])
+            two_ok, two_err, two_use = closed_form.plant_verdict(two, cond2, [mu], pol,
+                                                                 [scale])
             # the stack's verdict is the two functions of the policy
             assert np.array_equal(two_ok, closed_form.vehicle_ok(two, cond2, [mu], pol, [scale]))
             assert np.array_equal(two_err, closed_form.error_estimate(two, cond2),
                                   equal_nan=True)
-        assert one_ok.shape == one_err.shape == (1,)
+        assert one_ok.shape == one_err.shape == one_use.shape == (1,)
+        assert one_use[0] == two_use[0] == two_use[1], t
+        assert two_use[0] == (two_ok[0] and two_err[0] <= pol.accuracy_limit), t
         assert one_ok[0] == two_ok[0] == two_ok[1], t
         assert one_err[0] == two_err[0] or (np.isnan(one_err[0]) and np.isnan(two_err[0])), t
         # the track filter's poles against the paths' poles, one speed
