@@ -58,18 +58,22 @@ class Policy:
         The estimate is an upper bound with a margin (:func:`ayd_ss.comfort.closed_form.
         error_estimate`); ``inf`` turns the refusal off.
     chunk : int
-        Configurations per vectorised block of :func:`ayd_ss.nmv_many` (working memory
-        of a few MB).
+        Configurations per vectorised block of :func:`ayd_ss.nmv_many`. The default keeps
+        each block's complex temporaries near 1 MB with the reference vehicle: blocks of
+        512 or 1024 measured 25-30 % slower on one core (each fresh temporary above the
+        allocator's threshold is mapped and page-faulted anew, and misses the cache).
+        Results agree between block sizes to rounding (about 1e-14 relative).
     grid_points : int
-        (configuration, speed) points per vectorised block of the design grid.
+        (configuration, speed) points per vectorised block of the design grid (the same
+        reasoning: 8192 measured about 20 % slower than the default).
     """
 
     cond_limit: float = 1e8
     pole_sep: float = 1e-3
     track_pole_sep: float = 2e-4
     accuracy_limit: float = 1e-3
-    chunk: int = 1024
-    grid_points: int = 8192
+    chunk: int = 256
+    grid_points: int = 4096
 
     def __post_init__(self) -> None:
         for name in ("cond_limit", "pole_sep", "track_pole_sep", "accuracy_limit"):
@@ -127,7 +131,7 @@ class set_options:  # noqa: N801 - a function-like context manager, as xarray.se
     ...     get_options().chunk, get_options().pole_sep
     (64, 0.002)
     >>> get_options().chunk
-    1024
+    256
     """
 
     def __init__(self, **changes) -> None:
