@@ -136,7 +136,7 @@ def plant_verdict(lam: np.ndarray, cond: np.ndarray, mus, policy: Policy, scales
             c = float(cond[0])
             ok = max(re) < 0 and c <= policy.cond_limit
             for mu, scale in zip(mus, scales):
-                ok = ok and float((abs(lam[0][:, None] - mu) / scale).min()) >= policy.pole_sep
+                ok = ok and float((np.abs(lam[0][:, None] - mu) / scale).min()) >= policy.pole_sep
             est = _EPS * c * (max(mag) / max(min(mag), 1.0))
             return np.array([ok]), np.array([est]), np.array([ok and est <= policy.accuracy_limit])
     ok, est = vehicle_ok(lam, cond, mus, policy, scales), error_estimate(lam, cond)

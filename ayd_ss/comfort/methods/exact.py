@@ -20,6 +20,7 @@ elsewhere.
 
 from __future__ import annotations
 
+import struct
 import warnings
 from typing import TYPE_CHECKING
 
@@ -95,12 +96,15 @@ def _parts(prepared: PreparedPlant, speeds, g, a1, a2, distances) -> SpeedParts:
     return _speed_parts(key, g.shape[1], len(w.mu), False, prepared.policy)
 
 
+_ORE_KEY = struct.Struct("=3d").pack  # as float64 array bytes, as _speed_parts reads them
+
+
 def _spectrum_parts(prepared: PreparedPlant, speeds, spectrum, distances) -> SpeedParts:
     """The speed parts of ``spectrum`` at ``speeds`` (1, s) behind ``distances``."""
     if type(spectrum) is TrackSpectrum:  # the usual case: no coefficient arrays per call
         w = prepared.modal.weightings[0]
-        key = b"".join([speeds.tobytes(), np.array([spectrum.A, spectrum.omega_c,
-                        spectrum.omega_r]).tobytes(), w.key, distances.tobytes()])
+        key = b"".join([speeds.tobytes(), _ORE_KEY(spectrum.A, spectrum.omega_c,
+                                                   spectrum.omega_r), w.key, distances.tobytes()])
         return _speed_parts(key, speeds.shape[1], len(w.mu), True, prepared.policy)
     return _parts(prepared, speeds, *_coefficients(spectrum, speeds.ravel()), distances)
 
@@ -247,7 +251,7 @@ def exact_variances(prepared: PreparedPlant, point: OperatingPoint, *, pade=None
         ok = np.zeros(len(sp), bool)
     # the estimates do not depend on the speed: a route that cannot be vouched for is
     # refused before it runs
-    every = bool(ok.all())
+    every = bool(ok[0]) if ok.shape[0] == 1 else bool(ok.all())
     _check_accuracy(prepared, every or bool(ok.any()), not every)
     if not every:  # rare: the robust path, one speed at a time
         vw, vu = vw.copy(), vu.copy()
