@@ -59,13 +59,13 @@ class Policy:
         error_estimate`); ``inf`` turns the refusal off.
     chunk : int
         Configurations per vectorised block of :func:`ayd_ss.nmv_many`. The default keeps
-        each block's complex temporaries near 1 MB with the reference vehicle: blocks of
-        512 or 1024 measured 25-30 % slower on one core (each fresh temporary above the
+        each block's largest complex temporaries at 1-3 MB with the reference vehicle: blocks of
+        512 or 1024 measured 24-32 % slower on one core (each fresh temporary above the
         allocator's threshold is mapped and page-faulted anew, and misses the cache).
         Results agree between block sizes to rounding (about 1e-14 relative).
     grid_points : int
         (configuration, speed) points per vectorised block of the design grid (the same
-        reasoning: 8192 measured about 20 % slower than the default).
+        reasoning: 8192 measured about 25 % slower than the default).
     """
 
     cond_limit: float = 1e8
