@@ -8,6 +8,8 @@ a stack (:func:`ayd_ss.nmv_many`, the grid) the blocks are decomposed in one bat
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import scipy.linalg as sla
 
@@ -39,7 +41,9 @@ def plant_eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     >>> all(np.array_equal(x, y) for x, y in zip((lam, V), np.linalg.eig(A)))
     True
     """
-    if _EIG is not None and A.dtype == np.float64 and A.ndim == 2 and np.isfinite(A).all():
+    # (a sum that is not finite: an inf or NaN, or an overflow, which numpy's eig then
+    # decomposes as it would have)
+    if _EIG is not None and A.dtype == np.float64 and A.ndim == 2 and math.isfinite(A.sum()):
         try:
             with np.errstate(invalid="raise"):  # no convergence: numpy's error below
                 lam, V = _EIG(A, signature="d->DD")
