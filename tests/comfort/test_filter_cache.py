@@ -63,3 +63,38 @@ def test_speed_batch_cache_is_bounded_in_bytes():
     again = m.variances_batch(base + 7e-3)
     assert exact._speed_parts.cache_bytes() == held  # a hit adds nothing
     assert np.array_equal(again[0], m.variances_batch(base + 7e-3)[0])
+
+
+def _arrays(x):
+    """Every array of a (nested) tuple of speed parts, in order."""
+    if isinstance(x, np.ndarray):
+        return [x]
+    if isinstance(x, (tuple, list)):
+        return [a for item in x for a in _arrays(item)]
+    return []
+
+
+def test_the_ore_spectrum_keyed_by_its_numbers_gives_the_parts_of_its_coefficients():
+    """The ORE track's speed parts, cached under its three numbers with the coefficients
+    computed inside, are those of its coefficients computed outside (bit for bit), and
+    two tracks at the same speeds do not share an entry."""
+    from ayd_ss.comfort.methods import exact
+    from ayd_ss.excitation.track import TrackSpectrum
+
+    m = ComfortModel(Vehicle(damper=Maxwell(2e7, 4e5)))
+    p = m.prepared
+    speeds = np.array([[20.0, 47.5, 83.3, 140.0]])
+    d = p.plant.distances
+    parts = {}
+    exact._speed_parts.cache_clear()
+    for A in (1.08e-6, 4.032e-7):  # the second finds the first's entry if A is not in the key
+        spec = TrackSpectrum(A=A)
+        keyed = exact._spectrum_parts(p, speeds, spec, d)
+        direct = exact._parts(p, speeds, *exact._coefficients(spec, speeds.ravel()), d)
+        a, b = _arrays(tuple(vars(keyed).values())), _arrays(tuple(vars(direct).values()))
+        assert len(a) == len(b) > 10
+        assert all(x.shape == y.shape and np.array_equal(x, y) for x, y in zip(a, b))
+        parts[A] = exact._spectrum_parts(p, speeds, spec, d)
+    # gain^2 is proportional to A: the two entries are distinct
+    assert np.allclose(parts[1.08e-6].g ** 2 / parts[4.032e-7].g ** 2, 1.08e-6 / 4.032e-7,
+                       rtol=1e-14)
