@@ -94,6 +94,29 @@ def test_one_policy_changes_every_route():
     assert one.points["C"].nmv == pytest.approx(fast.values[0, 0], rel=1e-9)
 
 
+def test_the_block_sizes_change_only_the_rounding():
+    """nmv_many and the grid in one block, in several and in blocks of the small path
+    agree to rounding, and each configuration agrees with its own per-call nmv."""
+    rng = np.random.default_rng(21)
+    n = 300
+    v, k = rng.uniform(40.0, 400.0, n), 10 ** rng.uniform(6, 8, n)
+    c, a = 10 ** rng.uniform(4, 6, n), rng.uniform(0.0, 30.0, n)
+    ref = nmv_many(v, k, c, a)  # the default blocks
+    for chunk in (1024, 100, 40):
+        with set_options(chunk=chunk):
+            np.testing.assert_allclose(nmv_many(v, k, c, a), ref, rtol=1e-12)
+    for i in (0, 150, 299):
+        assert nmv(v[i], k=k[i], c=c[i], alpha_deg=a[i]).points["C"].nmv == pytest.approx(
+            ref[i, 0], rel=1e-11)
+    sp = np.array([30.0, 70.0, 110.0])
+    g = grid_variances(None, sp, k[:60], c[:60], np.radians(a[:60])).weighted
+    for points in (10_000, 90, 15):
+        with set_options(grid_points=points):
+            np.testing.assert_allclose(
+                grid_variances(None, sp, k[:60], c[:60], np.radians(a[:60])).weighted, g,
+                rtol=1e-12)
+
+
 def test_set_options_restores_and_validates():
     before = get_options()
     with set_options(chunk=7):
