@@ -105,17 +105,19 @@ class ConvergenceError(RuntimeError):
     """A numerical procedure did not reach its accuracy target."""
 
 
-def all_positive_finite(x: np.ndarray) -> bool:
-    """Every entry finite and > 0 (NaN fails).
+def all_positive_finite(*arrays: np.ndarray) -> bool:
+    """Every entry of every array finite and > 0 (NaN fails).
 
     Examples
     --------
     >>> all_positive_finite(np.array([1.0, 2.0])), all_positive_finite(np.array([1.0, np.nan]))
     (True, False)
+    >>> all_positive_finite(np.ones(3), np.array([0.0]))
+    False
     """
-    if x.size <= 64:  # a few values: plain floats beat two reductions
-        return all(0.0 < v < math.inf for v in x.ravel().tolist())
-    return bool(x.min() > 0 and x.max() < math.inf)
+    if sum(x.size for x in arrays) <= 64:  # a few values: plain floats beat reductions
+        return all(0.0 < v < math.inf for x in arrays for v in x.ravel().tolist())
+    return all(bool(x.min() > 0 and x.max() < math.inf) for x in arrays if x.size)
 
 
 def check_stable(A: np.ndarray, what: str, *, eigenvalues: np.ndarray | None = None) -> None:

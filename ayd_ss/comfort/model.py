@@ -22,7 +22,6 @@ and the factorisations that the methods share.
 from __future__ import annotations
 
 import dataclasses
-import math
 import warnings
 
 import numpy as np
@@ -333,9 +332,7 @@ class ComfortModel:
 
 def _physical(vw: np.ndarray, vu: np.ndarray) -> bool:
     """Every variance finite and > 0 (NaN fails)."""
-    if vw.size + vu.size <= 64:  # a few points (one speed): one pass over plain floats
-        return all(0.0 < v < math.inf for v in vw.ravel().tolist() + vu.ravel().tolist())
-    return all_positive_finite(vw) and all_positive_finite(vu)
+    return all_positive_finite(vw, vu)
 
 
 def __getattr__(name: str):
